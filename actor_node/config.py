@@ -54,8 +54,20 @@ class ActorConfig:
     """Label written into every bag's metadata (e.g. human_teleop, scripted_teleop_standin); empty: the mode."""
     actor_id: str = ""
     """Unique id of this actor session (empty: robot name + random suffix); sequence numbers are per id."""
+    command_delay_ms: float = 0.0
+    """Wall-clock mode: publish each command this long after its observation's stamp (0: as soon as it is
+    computed). With a sim or trigger-stamped cameras on a regular tick grid, commands then leave on that
+    grid whatever the jitter before them; must exceed the sensor's publish delay plus the step's worst case
+    (a later command goes out at once and counts as command_late)."""
+    realtime_priority: int = 0
+    """SCHED_FIFO priority 1-99 for the control thread and the command deadline thread (the weight loader
+    one below); 0: normal scheduling. Needs CAP_SYS_NICE. Lets the 10 Hz loop preempt training and other jobs."""
 
     def __post_init__(self) -> None:
+        if not 0 <= self.realtime_priority <= 99:
+            raise ValueError(f"realtime_priority must be 0 (off) or 1-99, got {self.realtime_priority}")
+        if not 0.0 <= self.command_delay_ms < 1000.0:
+            raise ValueError(f"command_delay_ms must be in [0, 1000), got {self.command_delay_ms}")
         if self.mode not in MODES:
             raise ValueError(f"mode must be one of {MODES}, got {self.mode!r}")
         if self.control not in CONTROLS:

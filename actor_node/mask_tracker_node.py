@@ -59,6 +59,11 @@ def _build_node():
             if self.service.annotation_error:
                 self.get_logger().error(self.service.annotation_error)
             self.get_logger().info(f"tracking {self.service.cameras} of /{self.cfg.robot} with backend {self.cfg.backend}")
+            from simlauncher.realtime import set_realtime
+
+            why = set_realtime(self.cfg.realtime_priority)  # the node is built on the thread that spins it
+            if why:
+                self.get_logger().warning(f"realtime_priority={self.cfg.realtime_priority} not applied: {why}")
 
         def _decode(self, topic: str, msg, encoding: str):
             try:

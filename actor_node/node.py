@@ -9,7 +9,6 @@ from __future__ import annotations
 import os
 import sys
 import time
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -18,27 +17,6 @@ from simlauncher.config_docs import help_text
 
 SUMMARY = ("SimLauncher actor: reads the robot's (masked) observations, acts with RL + BC policies under\n"
            "action proposal, sends transitions to the learner, swaps in streamed weights, records MCAP bags.")
-
-
-@dataclass
-class ActorTimingConfig:
-    """Command timing of the actor (ROS parameters; a shim beside ``ActorConfig``, issue 6)."""
-
-    command_delay_ms: float = 0.0
-    """Wall-clock mode: publish each command this long after its observation's stamp (0: as soon as it is
-    computed). With a sim or trigger-stamped cameras on a regular tick grid, commands then leave on that
-    grid whatever the jitter before them; must exceed the sensor's publish delay plus the step's worst case
-    (a later command goes out at once and counts as command_late)."""
-
-    realtime_priority: int = 0
-    """SCHED_FIFO priority 1-99 for the control thread and the command deadline thread (the weight loader
-    one below); 0: normal scheduling. Needs CAP_SYS_NICE. Lets the 10 Hz loop preempt training and other jobs."""
-
-    def __post_init__(self) -> None:
-        if not 0 <= self.realtime_priority <= 99:
-            raise ValueError(f"realtime_priority must be 0 (off) or 1-99, got {self.realtime_priority}")
-        if not 0.0 <= self.command_delay_ms < 1000.0:
-            raise ValueError(f"command_delay_ms must be in [0, 1000), got {self.command_delay_ms}")
 
 
 def _tune_runtime(core) -> None:
@@ -101,7 +79,6 @@ def _build_node(cfg_args):
         def __init__(self):
             super().__init__("actor")
             self.cfg = declare_config(self, ActorConfig)
-            self.timing = declare_config(self, ActorTimingConfig)
             self.task = get_task(self.cfg.task)
             self.rejections = RejectionCounter(log=self.get_logger().warning)
             self._needed_joints = required_joints(self.task)
@@ -115,7 +92,7 @@ def _build_node(cfg_args):
                 self._weights_ready_gc = self.create_guard_condition(self.core_swap_weights)
                 # realtime: one step below the loop, so on a busy machine ~10 ms of decoding every few seconds
                 # is not queued behind other jobs (weight-sync tail, docs/bench/system.md) yet never preempts a step
-                rt = max(1, self.timing.realtime_priority - 1) if self.timing.realtime_priority > 0 else 0
+                rt = max(1, self.cfg.realtime_priority - 1) if self.cfg.realtime_priority > 0 else 0
                 self.loader = WeightLoader(_decode_weights, policy.prepare, self._weights_rejected,
                                            on_ready=self._weights_ready_gc.trigger, realtime_priority=rt)
             recorder = None
@@ -147,10 +124,10 @@ def _build_node(cfg_args):
                 self.create_subscription(String, self.t.teleop_events, self._on_teleop_event, qos.STATUS)
             self.cmd_pub = self.create_publisher(JointState, self.t.command, qos.COMMAND)
             self.deadline = None
-            if self.timing.command_delay_ms > 0 and not lock:
+            if self.cfg.command_delay_ms > 0 and not lock:
                 from actor_node.core import DeadlinePublisher
                 self.deadline = DeadlinePublisher(self.cmd_pub.publish, self._command_sent,
-                                                  realtime_priority=self.timing.realtime_priority)
+                                                  realtime_priority=self.cfg.realtime_priority)
             self.tr_pub = self.create_publisher(UInt8MultiArray, topics.TRANSITIONS_TOPIC, qos.TRANSITIONS)
             self.diag_pub = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS_TOPIC, qos.STATUS)
             self.reset_cli = self.create_client(Trigger, self.t.reset_service)
@@ -171,9 +148,9 @@ def _build_node(cfg_args):
             self._codec = dict(action_to_msg=action_to_msg, record_to_msg=record_to_msg)
             _tune_runtime(self.core)
             from simlauncher.realtime import set_realtime
-            why = set_realtime(self.timing.realtime_priority)  # this thread runs the executor: the loop
+            why = set_realtime(self.cfg.realtime_priority)  # this thread runs the executor: the loop
             if why:
-                self.get_logger().warning(f"realtime_priority={self.timing.realtime_priority} not applied: {why}")
+                self.get_logger().warning(f"realtime_priority={self.cfg.realtime_priority} not applied: {why}")
             self.get_logger().info(
                 f"actor {self.core.actor_id}: task={self.task.name} method={self.cfg.method} mode={self.cfg.mode} "
                 f"control={self.cfg.control} robot=/{self.cfg.robot} run_dir={self.cfg.run_dir}")
@@ -339,7 +316,7 @@ def _build_node(cfg_args):
                     if self.cfg.control != "lockstep":  # lock-step stamps are sim time, not comparable to the wall clock
                         self.core.record_timing("stamp_to_decision", (time.time_ns() - obs.stamp_ns) / 1e6)
                 if self.deadline is not None:
-                    self.deadline.submit(msg, obs.stamp_ns + int(self.timing.command_delay_ms * 1e6), obs.stamp_ns)
+                    self.deadline.submit(msg, obs.stamp_ns + int(self.cfg.command_delay_ms * 1e6), obs.stamp_ns)
                 else:
                     self.cmd_pub.publish(msg)
                     self._command_sent(obs.stamp_ns, time.time_ns())
@@ -440,7 +417,6 @@ def main(args=None) -> int:
     argv = sys.argv if args is None else args
     if any(a in ("-h", "--help") for a in argv[1:]):
         print(help_text(ActorConfig, "simlauncher-actor", SUMMARY))
-        print(help_text(ActorTimingConfig, "", "").split("parameters:\n", 1)[1])
         return 0
     from msgs_py.ros_context import spin_node
 

@@ -45,5 +45,10 @@ class LearnerConfig:
     AgentConfig.offline_updates; 0: none). See simlauncher/rl/warm_start.py."""
     actor_bc_init_steps: int = -1
     """Warm start: steps distilling the BC policy into the RL actor (-1: the method's default; 0: none)."""
+    nice: int = 10
+    """Niceness added to the training thread at start (0: unchanged). Training is throughput work; the
+    10 Hz control path (sim or robot driver, mask tracker, actor) on the same machine must preempt it.
+    Linux gives a nice-10 task ~1/9 of a nice-0 task's share while both run, and all the CPU otherwise.
+    DDS threads and the weights publisher keep their priority, so weights still leave promptly."""
     updates_per_tick: int = 4
     """Updates done per timer callback (between callbacks the node handles incoming messages)."""

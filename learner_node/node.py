@@ -10,7 +10,6 @@ from __future__ import annotations
 import os
 import sys
 import time
-from dataclasses import dataclass
 from pathlib import Path
 
 from learner_node.config import LearnerConfig
@@ -18,17 +17,6 @@ from simlauncher.config_docs import help_text
 
 SUMMARY = ("SimLauncher learner: buffers R / D_real / D_sim (demo bags loaded at start), trains RLPD with\n"
            "SimLauncher's demo mix and IBRL proposals, streams versioned weights to actors, checkpoints and resumes.")
-
-
-@dataclass
-class LearnerSchedulingConfig:
-    """How the learner process shares the CPU (ROS parameters; a shim beside ``LearnerConfig``, issue 6)."""
-
-    nice: int = 10
-    """Niceness added to the training thread at start (0: unchanged). Training is throughput work; the
-    10 Hz control path (sim or robot driver, mask tracker, actor) on the same machine must preempt it.
-    Linux gives a nice-10 task ~1/9 of a nice-0 task's share while both run, and all the CPU otherwise.
-    DDS threads and the weights publisher keep their priority, so weights still leave promptly."""
 
 
 def lower_priority(nice: int) -> bool:
@@ -107,7 +95,6 @@ def _build_node():
         def __init__(self):
             super().__init__("learner")
             self.cfg = declare_config(self, LearnerConfig)
-            self.sched_cfg = declare_config(self, LearnerSchedulingConfig)
             log = self.get_logger()
             self.rejections = RejectionCounter(log=log.warning)
             log.info(f"learner: task={self.cfg.task} method={self.cfg.method} run_dir={self.cfg.run_dir}; loading…")
@@ -130,8 +117,8 @@ def _build_node():
             import gc
             gc.collect()
             gc.freeze()  # start-up objects (torch, rclpy, buffers) never walked again by full collections
-            if lower_priority(self.sched_cfg.nice):  # after the DDS and publisher threads exist: they keep theirs
-                log.info(f"training thread at niceness +{self.sched_cfg.nice}: the control path preempts training")
+            if lower_priority(self.cfg.nice):  # after the DDS and publisher threads exist: they keep theirs
+                log.info(f"training thread at niceness +{self.cfg.nice}: the control path preempts training")
             log.info("learner ready: " + ", ".join(f"{k}={v}" for k, v in self.service.stats().items() if k.startswith("buffer_")))
 
         def _on_transitions(self, msg):
@@ -238,7 +225,6 @@ def main(args=None) -> int:
     argv = sys.argv if args is None else args
     if any(a in ("-h", "--help") for a in argv[1:]):
         print(help_text(LearnerConfig, "simlauncher-learner", SUMMARY))
-        print(help_text(LearnerSchedulingConfig, "", "").split("parameters:\n", 1)[1])
         return 0
     from msgs_py.ros_context import spin_node
 

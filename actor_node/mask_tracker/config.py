@@ -40,10 +40,15 @@ class MaskTrackerConfig:
     """Subscribe with the reliable observation QoS (sim lock-step mode) instead of best-effort sensor QoS."""
     diagnostics_period_s: float = 1.0
     """Period of the /diagnostics status (also sent at once when a camera's level changes)."""
+    realtime_priority: int = 0
+    """SCHED_FIFO priority 1-99 for the executor thread that tracks and publishes (0: normal scheduling; needs
+    CAP_SYS_NICE), so masked images are not queued behind training on a busy machine (docs/bench/system.md)."""
 
     def __post_init__(self) -> None:
         if self.backend not in BACKENDS:
             raise ValueError(f"backend {self.backend!r} is unknown; choose one of {BACKENDS}")
+        if not 0 <= self.realtime_priority <= 99:
+            raise ValueError(f"realtime_priority must be 0 (off) or 1-99, got {self.realtime_priority}")
         if self.diagnostics_period_s <= 0:
             raise ValueError(f"diagnostics_period_s must be > 0, got {self.diagnostics_period_s}")
         self.health()  # validates the area limits early

@@ -27,7 +27,7 @@ nodes:
     params: {camera: front, source: realsense, device: "", width: 128, height: 128, sync_topic: joint_states}
   - name: masks
     script: simlauncher-mask-tracker
-    params: {robot: robot, cameras: "front", backend: opencv}
+    params: {robot: robot, cameras: "front", backend: opencv, realtime_priority: 20}
   - name: learner
     script: simlauncher-learner
     params:

@@ -23,7 +23,7 @@ nodes:
     params: {camera: side, source: opencv, device: /dev/video2, width: 128, height: 128, sync_topic: joint_states}
   - name: masks
     script: simlauncher-mask-tracker
-    params: {robot: robot, cameras: "front,side", backend: opencv}
+    params: {robot: robot, cameras: "front,side", backend: opencv, realtime_priority: 20}
   - name: learner
     script: simlauncher-learner
     params:

@@ -85,3 +85,16 @@ def test_collect_mode_stops_after_enough_successes(tmp_path):
         outs.append(core.on_observation(_obs(1, success=True)))
     assert not outs[0].stop and outs[1].stop and not outs[1].reset
     assert core.outbox.pending == 0  # collect mode sends nothing to a learner
+
+
+def test_timing_parameters_are_validated_with_their_names(tmp_path):
+    import pytest
+
+    from actor_node.mask_tracker.config import MaskTrackerConfig
+
+    with pytest.raises(ValueError, match="realtime_priority"):
+        ActorConfig(bc_policy="unused", run_dir=str(tmp_path), realtime_priority=120)
+    with pytest.raises(ValueError, match="command_delay_ms"):
+        ActorConfig(bc_policy="unused", run_dir=str(tmp_path), command_delay_ms=-1.0)
+    with pytest.raises(ValueError, match="realtime_priority"):
+        MaskTrackerConfig(realtime_priority=-3)
