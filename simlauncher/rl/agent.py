@@ -75,6 +75,9 @@ class Agent:
         # starts random (no BC policy to distil, e.g. RLPD) would only explore without learning meanwhile.
         bc_init = bc_policy is not None and cfg.actor_bc_init_steps > 0
         self.actor_update_after = cfg.actor_update_after if bc_init else 0
+        # Like the critic-only phase, the BC anchor needs a policy to anchor to; methods without one (RLPD) run
+        # the plain actor objective under the same suite-wide overrides.
+        self.actor_bc_weight = cfg.actor_bc_weight if bc_policy is not None else 0.0
 
     @property
     def alpha(self) -> torch.Tensor:
@@ -161,6 +164,11 @@ class Agent:
             if self.cfg.actor_q_std_penalty > 0:  # pessimism where the critics disagree (off the data)
                 q = q - self.cfg.actor_q_std_penalty * q_ens.std(0)
             actor_loss = (self.alpha * logp - q).mean()
+            extra: dict[str, float] = {}
+            if self.actor_bc_weight > 0:
+                anchor, extra = self._bc_anchor(tb["state"])
+                # TD3+BC: divide the RL term by mean|Q| so the anchor's weight means the same at any value scale.
+                actor_loss = actor_loss / q.abs().mean().detach().clamp_min(1e-3) + self.actor_bc_weight * anchor
             self.actor_opt.zero_grad(set_to_none=True)
             actor_loss.backward()
         finally:
@@ -170,7 +178,22 @@ class Agent:
         self.alpha_opt.zero_grad(set_to_none=True)
         alpha_loss.backward()
         self.alpha_opt.step()
-        return {"actor_loss": actor_loss.item(), "alpha": self.alpha.item(), "entropy": -logp.mean().item()}
+        return {"actor_loss": actor_loss.item(), "alpha": self.alpha.item(), "entropy": -logp.mean().item(), **extra}
+
+    def _bc_anchor(self, state: torch.Tensor) -> tuple[torch.Tensor, dict[str, float]]:
+        """Mean squared distance of the actor's mean action to the BC policy's (``actor_bc_weight``), over
+        the states where the Q-filter keeps it (all states when ``actor_bc_filter`` is off)."""
+        mean_a = torch.tanh(self.actor.net(state).chunk(2, dim=-1)[0])
+        with torch.no_grad():
+            a_bc = self.bc.act_tensor(state)[:, : self.ac]
+            keep = torch.ones(state.shape[0], dtype=mean_a.dtype)
+            if self.cfg.actor_bc_filter:
+                q = self.critic(torch.cat([state, state]), torch.cat([a_bc, mean_a.detach()])).min(0).values
+                q_bc, q_pi = q.chunk(2)
+                keep = (q_bc >= q_pi).to(mean_a.dtype)
+        dist = (mean_a - a_bc).pow(2).mean(-1)
+        anchor = (keep * dist).sum() / keep.sum().clamp_min(1.0)
+        return anchor, {"actor_bc_mse": dist.mean().item(), "actor_bc_kept": keep.mean().item()}
 
     # ------------------------------------------------------------------ acting
     @torch.no_grad()

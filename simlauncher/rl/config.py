@@ -86,6 +86,15 @@ class AgentConfig:
     actor_q_std_penalty: float = 0.0
     """The actor maximises mean − κ·std over the critic ensemble (κ = this; 0: RLPD's plain mean). κ > 0 keeps
     the actor where the critics agree, i.e. near the data they were trained on, while they are young."""
+    actor_bc_weight: float = 0.0
+    """Weight w of a behaviour-cloning anchor in the actor loss, TD3+BC-style (Fujimoto & Gu 2021): the loss is
+    (α log π − Q)/mean|Q| + w·‖tanh μ(s) − a_bc(s)‖² with a_bc from the frozen BC policy, so the Q term is
+    scale-free and w trades improvement against staying near the pre-trained policy (TD3+BC's α = 2.5 is
+    w = 0.4). 0: off (plain SAC/RLPD actor). Ignored by methods without a BC policy (RLPD)."""
+    actor_bc_filter: bool = False
+    """Apply the BC anchor only on states where the critic ensemble's min scores a_bc at least as high as the
+    actor's mean action (Q-filter, Nair et al. 2018): the actor may leave the BC policy only where it looks
+    better."""
     mc_lower_bound: bool = True
     """Lower-bound TD targets by the row's Monte-Carlo return-to-go where its episode terminated (demo bags,
     ended online episodes): y = max(r + γ v(s'), G). See targets.mc_lower_bound."""
