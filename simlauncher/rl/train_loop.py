@@ -304,11 +304,12 @@ def run_training(cfg: TrainConfig, env_factory: Callable[[int], object] | None =
     finally:
         if hasattr(env, "close"):
             env.close()
+    wall = run.wall_s  # training time; read before the checkpoint saves its own (so a resume never reports less)
     ck = run.checkpoint()
     png = run.log.plot(run.out / "curve.png", f"{cfg.task} / {cfg.method} (seed {cfg.seed})")
     last = run.log.rows[-1] if run.log.rows else {"success_rate": 0.0, "mean_length": 0.0}
     return TrainResults(env_steps=run.env_step, episodes=len(run.log.rows), updates=run.updates,
                         success_rate=float(last["success_rate"]), mean_length=float(last["mean_length"]),
                         csv=str(run.log.csv_path), png=str(png) if png else None, checkpoint=str(ck),
-                        wall_s=run.wall_s, buffer_sizes={k: len(b) for k, b in run.buffers.items()},
+                        wall_s=wall, buffer_sizes={k: len(b) for k, b in run.buffers.items()},
                         buffer_memory_bytes=sum(b.memory_bytes for b in run.buffers.values()))
