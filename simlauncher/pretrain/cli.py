@@ -1,8 +1,9 @@
 """``simlauncher pretrain state|collect|render|bc|eval`` — each stage resumable, with a progress bar.
 
 Options are generated from each stage's config dataclass (flag = field name with dashes; help = the
-field's docstring), so the CLI and the code cannot drift apart. Nested PPO/augmentation fields are
-flattened as ``--ppo-<field>`` / ``--augment-<field>``.
+field's docstring), so the CLI and the code cannot drift apart. Nested PPO/SAC/augmentation fields are
+flattened as ``--ppo-<field>`` / ``--sac-<field>`` / ``--augment-<field>``. ``state --algo sac`` swaps the
+state stage's options for demo-seeded SAC's (``pretrain state --algo sac --help`` lists them).
 """
 from __future__ import annotations
 
@@ -17,10 +18,12 @@ from simlauncher.config_docs import add_dataclass_args, dataclass_from_args
 from simlauncher.pretrain.collect import CollectConfig, RenderConfig
 from simlauncher.pretrain.evaluate import EvalConfig
 from simlauncher.pretrain.state_policy import PPOConfig
+from simlauncher.pretrain.state_sac import SACConfig, SACTrainConfig
 from simlauncher.pretrain.state_train import StateTrainConfig
 
 
-_NESTED = {PPOConfig: "ppo", AugmentConfig: "augment"}
+_NESTED = {PPOConfig: "ppo", SACConfig: "sac", AugmentConfig: "augment"}
+STATE_ALGOS = {"ppo": StateTrainConfig, "sac": SACTrainConfig}
 
 
 def _add_fields(parser: argparse.ArgumentParser, cls) -> None:
@@ -31,13 +34,16 @@ def _build(cls, ns: argparse.Namespace):
     return dataclass_from_args(cls, ns, nested=_NESTED)
 
 
-def _parser() -> argparse.ArgumentParser:
+def _parser(algo: str = "ppo") -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="simlauncher pretrain", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="stage", required=True)
-    s = sub.add_parser("state", help="privileged state-based PPO (vectorised, no rendering); stores hybrid episodes")
+    s = sub.add_parser("state", help="privileged state policy: PPO (default) or demo-seeded SAC; stores hybrid episodes")
+    s.add_argument("--algo", choices=sorted(STATE_ALGOS), default="ppo",
+                   help="'ppo' (on-policy, pick_place) or 'sac' (off-policy + scripted-expert demos, the upright "
+                        "objects); the options below are this algorithm's")
     s.add_argument("--run-dir", required=True, help="output directory (resumed when it has checkpoints)")
     s.add_argument("--env-factory", default="", help="'module:function' env factory (default: sim_node.env.SimLauncherEnv)")
-    _add_fields(s, StateTrainConfig)
+    _add_fields(s, STATE_ALGOS.get(algo, StateTrainConfig))
     c = sub.add_parser("collect", help="roll out the state policy or scripted expert; store state bags")
     c.add_argument("--out", required=True, help="directory of state bags (resumed: complete bags count)")
     _add_fields(c, CollectConfig)
@@ -60,6 +66,12 @@ def _parser() -> argparse.ArgumentParser:
 def _run(ns: argparse.Namespace) -> dict:
     if ns.stage == "state":
         from simlauncher.pretrain.envs import resolve_factory
+
+        if ns.algo == "sac":
+            from simlauncher.pretrain.state_sac import train_state_sac
+
+            return train_state_sac(_build(SACTrainConfig, ns), ns.run_dir, resolve_factory(ns.env_factory),
+                                   resume=not ns.no_resume)
         from simlauncher.pretrain.state_train import train_state_policy
 
         cfg = _build(StateTrainConfig, ns)
@@ -85,7 +97,11 @@ def _run(ns: argparse.Namespace) -> dict:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ns = _parser().parse_args(list(sys.argv[1:] if argv is None else argv))
+    argv = list(sys.argv[1:] if argv is None else argv)
+    # Two passes: the state stage's options depend on --algo (PPO and SAC configs share field names).
+    pre = argparse.ArgumentParser(add_help=False)
+    pre.add_argument("--algo", default="ppo")
+    ns = _parser(pre.parse_known_args(argv)[0].algo).parse_args(argv)
     try:
         result = _run(ns)
     except KeyboardInterrupt:

@@ -51,9 +51,11 @@ class StateTrainConfig:
 class EnvPool:
     """``n`` envs stepped in lock-step with action repeat and auto-reset; tracks finished episodes."""
 
-    def __init__(self, factory: EnvFactory, cfg: StateTrainConfig):
+    def __init__(self, factory: EnvFactory, cfg, num_envs: int | None = None, action_repeat: int | None = None):
+        # ``cfg`` needs task/profile/seed; the counts default to PPO's (state_sac passes its own).
         self.cfg = cfg
-        n = cfg.ppo.num_envs
+        n = num_envs if num_envs is not None else cfg.ppo.num_envs
+        self.action_repeat = action_repeat if action_repeat is not None else cfg.ppo.action_repeat
         self.envs = [factory(cfg.task, profile=cfg.profile, render=False, seed=cfg.seed * 100003 + i) for i in range(n)]
         self.episode_idx = np.zeros(n, np.int64)
         self.obs = np.stack([state_vector(self._reset(i)) for i in range(n)])
@@ -81,7 +83,7 @@ class EnvPool:
         rew, term, done = np.zeros(n, np.float32), np.zeros(n, bool), np.zeros(n, bool)
         finals: list = [None] * n
         for i, env in enumerate(self.envs):
-            for _ in range(self.cfg.ppo.action_repeat):
+            for _ in range(self.action_repeat):
                 obs, _r, terminated, truncated, info = env.step(actions[i])
                 self.env_steps += 1
                 rew[i] += float(info.get("dense_reward", _r))
@@ -162,6 +164,10 @@ def load_state_policy(path: str | Path) -> StatePolicy:
             raise StorageError(f"{path}: no checkpoints/ckpt_*.rec in this run directory; run `pretrain state` first")
         path = ckpt
     arrays, meta = load_arrays(path, expect_kind=CKPT_KIND)
+    if meta.get("algo", "ppo") == "sac":  # same file kind, other networks (simlauncher.pretrain.state_sac)
+        from simlauncher.pretrain.state_sac import sac_policy_from_checkpoint
+
+        return sac_policy_from_checkpoint(arrays, meta)
     task = get_task(meta["task"])
     model = ActorCritic(int(meta["obs_dim"]), task, PPOConfig(**meta["ppo"]))
     norm = RunningNorm(int(meta["obs_dim"]))
@@ -226,6 +232,8 @@ def train_state_policy(cfg: StateTrainConfig, run_dir: str | Path, env_factory: 
     ckpt = run.latest_checkpoint() if resume else None
     if ckpt is not None:
         arrays, meta = load_arrays(ckpt, expect_kind=CKPT_KIND)
+        if meta.get("algo", "ppo") != "ppo":
+            raise StorageError(f"{ckpt}: a {meta['algo']!r} state checkpoint; resume it with `pretrain state --algo {meta['algo']}`")
         _restore(arrays, model, opt, norm)
         env_steps, updates, hybrid_saved = int(meta["env_steps"]), int(meta["updates"]), int(meta["hybrid_saved"])
         run.truncate_log(env_steps)
