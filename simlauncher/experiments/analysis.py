@@ -18,23 +18,24 @@ import numpy as np
 
 from simlauncher.experiments.runner import META, RESULT, is_done
 from simlauncher.experiments.suite import Suite
-from simlauncher.rl.train_log import EpisodeLog
+from simlauncher.rl.train_log import read_csv
 
 Key = tuple  # (group, task, label)
 
 
-def load_runs(suite: Suite, finished_only: bool = True) -> dict[Key, dict[int, list[dict]]]:
-    """{(group, task, label): {seed: episode rows}} for every finished run (or every run with episodes).
+def load_runs(suite: Suite, finished_only: bool = True, name: str = "episodes.csv") -> dict[Key, dict[int, list[dict]]]:
+    """{(group, task, label): {seed: rows of ``name``}} for every finished run (or every run with rows);
+    ``name`` is episodes.csv (training episodes) or evals.csv (evaluation trials, TrainConfig.eval_every).
 
     Tables and curves use finished runs only: a seed still running would pull the seed mean towards its
     early episodes."""
     out: dict[Key, dict[int, list[dict]]] = defaultdict(dict)
     for r in suite.runs:
-        csv = Path(r.config.out_dir) / "episodes.csv"
+        csv = Path(r.config.out_dir) / name
         if finished_only and not is_done(r):
             continue
         if csv.is_file():
-            rows = EpisodeLog.read_csv(csv)
+            rows = read_csv(csv)
             if rows:
                 out[(r.group, r.task, r.label)][r.seed] = rows
     return dict(out)
@@ -80,8 +81,10 @@ def threshold_step(per_seed: dict[int, list[dict]], threshold: float = 1.0,
     """(earliest step where the seed-mean running success ≥ threshold or None, best mean, step of best).
 
     A seed counts only once its running window is full (``min_episodes`` episodes, the paper's 20 trials):
-    one lucky first episode is a running success of 100 %, not a solved task."""
-    per_seed = {k: [r for r in rows if int(r["episode"]) >= min_episodes - 1] for k, rows in per_seed.items()}
+    one lucky first episode is a running success of 100 %, not a solved task. Evaluation rows (each already
+    over its trials) pass ``min_episodes=0``."""
+    if min_episodes > 0:
+        per_seed = {k: [r for r in rows if int(r["episode"]) >= min_episodes - 1] for k, rows in per_seed.items()}
     if not all(per_seed.values()):
         return None, float("nan"), float("nan")
     steps = np.unique(np.concatenate([[r["env_step"] for r in rows] for rows in per_seed.values()]).astype(float))
@@ -101,8 +104,10 @@ def _fmt(mean: float, std: float, n: int) -> str:
     return f"{100 * mean:.0f} ± {100 * std:.0f} % (n={n})"
 
 
-def table_one(runs: dict[Key, dict[int, list[dict]]], group: str = "main", threshold: float = 1.0) -> str:
-    """Markdown Table I analog for ``group``: SimLauncher's threshold step and every method's success there."""
+def table_one(runs: dict[Key, dict[int, list[dict]]], group: str = "main", threshold: float = 1.0,
+              evals: bool = False) -> str:
+    """Markdown Table I analog for ``group``: SimLauncher's threshold step and every method's success there;
+    on training episodes' running success, or (``evals``) on the evaluation trials at each checkpoint."""
     tasks = sorted({t for g, t, _ in runs if g == group})
     lines = ["| task | step S | " + " | ".join(_labels(runs, group)) + " |",
              "|---|---|" + "---|" * len(_labels(runs, group))]
@@ -110,7 +115,7 @@ def table_one(runs: dict[Key, dict[int, list[dict]]], group: str = "main", thres
         sl = runs.get((group, task, "simlauncher"))
         if not sl:
             continue
-        hit, best, best_step = threshold_step(sl, threshold)
+        hit, best, best_step = threshold_step(sl, threshold, min_episodes=0 if evals else 20)
         # Not reached: compare everyone at the last step all SimLauncher seeds got to (the budget's end).
         step = hit if hit is not None else float(min(rows[-1]["env_step"] for rows in sl.values()))
         note = f"{step:.0f}" if hit is not None else (f"{step:.0f} = end (SimLauncher never reached {threshold:.0%}; "
@@ -124,6 +129,22 @@ def table_one(runs: dict[Key, dict[int, list[dict]]], group: str = "main", thres
             m, s, n = seed_stats(per, np.asarray([step]), "success_rate")
             cells.append(_fmt(m[0], s[0], int(n[0])))
         lines.append(f"| {task} | {note} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def eval_table(evals: dict[Key, dict[int, list[dict]]], group: str) -> str:
+    """Markdown: evaluation success (mean ± std over seeds) of every method at each evaluated env step."""
+    lines = []
+    for task in sorted({t for g, t, _ in evals if g == group}):
+        labels = [lab for lab in _labels(evals, group) if (group, task, lab) in evals]
+        steps = sorted({r["env_step"] for lab in labels for rows in evals[(group, task, lab)].values() for r in rows})
+        lines += [f"| {task}: env step | " + " | ".join(labels) + " |", "|---|" + "---|" * len(labels)]
+        for step in steps:
+            cells = []
+            for lab in labels:
+                m, s, n = seed_stats(evals[(group, task, lab)], np.asarray([step]), "success_rate")
+                cells.append(_fmt(m[0], s[0], int(n[0])))
+            lines.append(f"| {step:.0f} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
@@ -205,7 +226,7 @@ def export(suite: Suite) -> dict:
         if (src / "episodes.csv").is_file():
             dst = res_dir / r.run_id
             dst.mkdir(parents=True, exist_ok=True)
-            for name in ("episodes.csv", META, RESULT):
+            for name in ("episodes.csv", "evals.csv", META, RESULT):
                 if (src / name).is_file():
                     shutil.copyfile(src / name, dst / name)
     pngs = [p for g, t in sorted({(g, t) for g, t, _ in runs})
@@ -216,9 +237,14 @@ def export(suite: Suite) -> dict:
     parts = [f"# Suite `{suite.name}`", "", "Finished runs only" + (f"; still running / interrupted (CSV copied, not "
              f"in the tables): {', '.join(running)}" if running else "") + ".", "",
              "## Final running success per run group", "", final_table(suite, runs)]
+    evals = load_runs(suite, name="evals.csv")
     for group in sorted({g for g, _, _ in runs}):
+        if any(k[0] == group and k[2] == "simlauncher" for k in evals):
+            parts += ["", f"## Table I analog — group `{group}`, evaluation trials (deterministic, held-out scenes)",
+                      "", table_one(evals, group, evals=True), "", "Per checkpoint:", "", eval_table(evals, group)]
         if any(k[0] == group and k[2] == "simlauncher" for k in runs):
-            parts += ["", f"## Table I analog — group `{group}`", "", table_one(runs, group)]
+            parts += ["", f"## Table I analog — group `{group}`, running success of training episodes", "",
+                      table_one(runs, group)]
     summary = res_dir / "summary.md"
     summary.write_text("\n".join(parts) + "\n")
     return {"summary": str(summary), "pngs": [str(p) for p in pngs], "runs_with_data": sum(len(v) for v in runs.values())}

@@ -32,6 +32,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--beta-anneal-steps", type=int, default=d.beta_anneal_steps)
     p.add_argument("--buffer-capacity", type=int, default=d.buffer_capacity)
     p.add_argument("--checkpoint-every", type=int, default=d.checkpoint_every)
+    p.add_argument("--eval-every", type=int, default=d.eval_every,
+                   help="env steps between deterministic evaluation trials on held-out scenes (0: none; also one at step 0)")
+    p.add_argument("--eval-trials", type=int, default=d.eval_trials, help="episodes per evaluation (paper: 20)")
     p.add_argument("--agent", action="append", default=[], metavar="FIELD=VALUE",
                    help="override an AgentConfig field, e.g. --agent offline_updates=2000 (repeatable; values parsed as YAML)")
     p.add_argument("--progress", action="store_true", help="progress bars for the warm start")
@@ -46,7 +49,8 @@ def config_from_args(a: argparse.Namespace) -> TrainConfig:
                        random_encoder=a.random_encoder, out_dir=out, warmup_steps=a.warmup_steps, utd=a.utd,
                        batch_size=a.batch_size, beta_anneal_steps=a.beta_anneal_steps,
                        buffer_capacity=a.buffer_capacity, checkpoint_every=a.checkpoint_every, resume=not a.no_resume,
-                       agent_overrides=parse_agent_overrides(a.agent), progress=a.progress)
+                       agent_overrides=parse_agent_overrides(a.agent), progress=a.progress,
+                       eval_every=a.eval_every, eval_trials=a.eval_trials)
 
 
 def parse_agent_overrides(items: list[str]) -> dict:

@@ -7,6 +7,26 @@ from pathlib import Path
 
 COLUMNS = ("episode", "env_step", "success", "length", "success_rate", "mean_length", "bc_frac",
            "updates", "critic_loss", "q_mean", "alpha")
+EVAL_COLUMNS = ("env_step", "updates", "trials", "successes", "success_rate", "mean_length")
+
+
+def write_csv_atomic(path: Path, columns, rows: list[dict]) -> Path:
+    """Write ``rows`` under ``columns`` through a temporary file, so a reader never sees half a CSV."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(".csv.tmp")
+    with open(tmp, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=columns, restval="")
+        w.writeheader()
+        w.writerows(rows)
+    tmp.replace(path)
+    return path
+
+
+def read_csv(path: Path) -> list[dict]:
+    """Rows of a CSV written by this module, numbers as floats."""
+    with open(path, newline="") as f:
+        return [{k: (float(v) if v not in ("", None) else v) for k, v in r.items()} for r in csv.DictReader(f)]
 
 
 class EpisodeLog:
@@ -27,21 +47,12 @@ class EpisodeLog:
         return row
 
     def write_csv(self) -> Path:
-        self.csv_path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = self.csv_path.with_suffix(".csv.tmp")
-        with open(tmp, "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=COLUMNS, restval="")
-            w.writeheader()
-            w.writerows(self.rows)
-        tmp.replace(self.csv_path)
-        return self.csv_path
+        return write_csv_atomic(self.csv_path, COLUMNS, self.rows)
 
-    @staticmethod
-    def read_csv(path: Path) -> list[dict]:
-        with open(path, newline="") as f:
-            return [{k: (float(v) if v not in ("", None) else v) for k, v in r.items()} for r in csv.DictReader(f)]
+    read_csv = staticmethod(read_csv)
 
-    def plot(self, png_path: Path, title: str) -> Path | None:
+    def plot(self, png_path: Path, title: str, evals: list[dict] | None = None) -> Path | None:
+        """Running success and length against env steps; evaluation trials (if any) as markers."""
         if not self.rows:
             return None
         import matplotlib
@@ -51,7 +62,11 @@ class EpisodeLog:
 
         steps = [r["env_step"] for r in self.rows]
         fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 3.5))
-        a1.plot(steps, [r["success_rate"] for r in self.rows])
+        a1.plot(steps, [r["success_rate"] for r in self.rows], label="training episodes")
+        if evals:
+            a1.plot([r["env_step"] for r in evals], [r["success_rate"] for r in evals], "o--",
+                    label=f"evaluation ({int(evals[0]['trials'])} trials)")
+            a1.legend(loc="lower right", fontsize=8)
         a1.set(xlabel="env steps", ylabel=f"success rate (last {self.window})", ylim=(-0.02, 1.02), title=title)
         a2.plot(steps, [r["mean_length"] for r in self.rows])
         a2.set(xlabel="env steps", ylabel=f"episode length (last {self.window})")

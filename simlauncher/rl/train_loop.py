@@ -28,7 +28,8 @@ from simlauncher.rl.buffers import EpisodeCollector, MixedSampler, ReplayBuffer
 from simlauncher.rl.config import AgentConfig, BetaConfig, MixConfig
 from simlauncher.rl.methods import method_config, needs_bc
 from simlauncher.rl.proposal import ActionProposal, BetaSchedule
-from simlauncher.rl.train_log import EpisodeLog
+from simlauncher.rl.evaluation import EVAL_SEED, run_trials
+from simlauncher.rl.train_log import EVAL_COLUMNS, EpisodeLog, read_csv, write_csv_atomic
 from simlauncher.rl.warm_start import warm_start
 from simlauncher.task_spec import TaskSpec, get_task
 
@@ -81,6 +82,11 @@ class TrainConfig:
     """AgentConfig field overrides (e.g. smaller networks for tests, warm-start settings for probes)."""
     progress: bool = False
     """Show tqdm bars for the warm start (the episode log is the progress of the online phase)."""
+    eval_every: int = 0
+    """Env steps between evaluation trials of the current policy (and one before the first step); 0: none.
+    Deterministic, on the held-out scenes of simlauncher/rl/evaluation.py, outside the env-step budget."""
+    eval_trials: int = 20
+    """Episodes per evaluation (paper Table I: 20 trials)."""
 
 
 @dataclass
@@ -99,6 +105,8 @@ class TrainResults:
     wall_s: float
     buffer_sizes: dict
     buffer_memory_bytes: int
+    evals: list = field(default_factory=list)
+    """Evaluation rows (env_step, updates, trials, successes, success_rate, mean_length); empty without eval_every."""
 
 
 class MissingInput(ValueError):
@@ -180,6 +188,10 @@ class _Run:
         self.sampler = MixedSampler(self.buffers, self.mix.as_dict(), cfg.batch_size, seed=cfg.seed)
         use_prop = self.agent_cfg.action_proposal and self.agent is not None
         self.proposal = ActionProposal(self.agent, self.bc if use_prop else None, BetaSchedule(self.agent_cfg.beta), cfg.seed)
+        # evaluation has its own proposal (own RNG), so trials never shift the training run's random stream
+        self.eval_proposal = ActionProposal(self.agent, self.bc if use_prop else None, BetaSchedule(self.agent_cfg.beta))
+        self.evals: list[dict] = []
+        self.eval_env = None
         self.collector = EpisodeCollector(self.buffers.get("real") if self.mix.append_success_to_real else None,
                                           online=self.buffers["online"], gamma=self.agent_cfg.gamma)
         self.log = EpisodeLog(self.out / "episodes.csv", cfg.log_window)
@@ -208,6 +220,8 @@ class _Run:
             bc_steps += source == "bc"
             success, done = bool(info.get("success", term)), term or trunc
             self.maybe_update()
+            if self.cfg.eval_every and self.env_step % self.cfg.eval_every == 0:
+                self.evaluate()
             if self.env_step % self.cfg.checkpoint_every == 0:
                 self.checkpoint()
         if done:  # an episode cut by the step budget is not logged (it neither succeeded nor timed out)
@@ -215,6 +229,21 @@ class _Run:
             self.log.add(self.env_step, success, n, bc_steps / max(n, 1), self.updates, self.metrics)
         self.collector.discard()
         self.episode_id += 1
+
+    def evaluate(self) -> dict:
+        """``eval_trials`` deterministic episodes of the current policy on a separate env (evaluation.py)."""
+        if self.eval_env is None:
+            self.eval_env = self.env_factory(EVAL_SEED)
+        row = {"env_step": self.env_step, "updates": self.updates,
+               **run_trials(self.eval_env, self.eval_act, self.cfg.eval_trials)}
+        self.evals.append(row)
+        return row
+
+    def eval_act(self, obs: dict) -> np.ndarray:
+        state = obs_to_state(obs, self.ext)
+        if self.agent is None:
+            return self.bc.act(state[None])[0]
+        return self.eval_proposal.propose(state, self.env_step, deterministic=True).action
 
     def maybe_update(self) -> None:
         if self.agent is None or len(self.buffers["online"]) < self.cfg.warmup_steps or not self.sampler.ready():
@@ -243,6 +272,8 @@ class _Run:
                                                  "episodes": len(self.log.rows), "config": _jsonable(self.cfg),
                                                  "wall_s": self.wall_s})
         self.log.write_csv()
+        if self.cfg.eval_every:
+            write_csv_atomic(self.out / "evals.csv", EVAL_COLUMNS, self.evals)
         _write_json_atomic(self.out / "latest.json", {"checkpoint": ck.name})  # the commit point
         for old in self.out.glob("ckpt-*"):
             if old != ck and old.is_dir():
@@ -269,6 +300,8 @@ class _Run:
         self.wall_before = float(loop.get("wall_s", 0.0))  # checkpoints before this field existed: 0
         rows = EpisodeLog.read_csv(self.log.csv_path)[: int(loop["episodes"])] if self.log.csv_path.is_file() else []
         self.log = EpisodeLog(self.log.csv_path, self.cfg.log_window, rows)
+        evals = self.out / "evals.csv"  # rows past the checkpoint belong to the lost tail: they are redone
+        self.evals = [r for r in read_csv(evals) if r["env_step"] <= self.env_step] if evals.is_file() else []
         torch.manual_seed(self.cfg.seed + self.env_step)  # fresh, reproducible noise after a resume
         return True
 
@@ -299,17 +332,20 @@ def run_training(cfg: TrainConfig, env_factory: Callable[[int], object] | None =
                                     progress=cfg.progress)
     env = run.env_factory(cfg.seed + run.env_step)
     try:
+        if cfg.eval_every and not run.evals:
+            run.evaluate()  # the starting policy: what the robot does before any online learning
         while run.env_step < cfg.steps:
             run.run_episode(env)
     finally:
-        if hasattr(env, "close"):
-            env.close()
+        for e in (env, run.eval_env):
+            if hasattr(e, "close"):
+                e.close()
     wall = run.wall_s  # training time; read before the checkpoint saves its own (so a resume never reports less)
     ck = run.checkpoint()
-    png = run.log.plot(run.out / "curve.png", f"{cfg.task} / {cfg.method} (seed {cfg.seed})")
+    png = run.log.plot(run.out / "curve.png", f"{cfg.task} / {cfg.method} (seed {cfg.seed})", run.evals)
     last = run.log.rows[-1] if run.log.rows else {"success_rate": 0.0, "mean_length": 0.0}
     return TrainResults(env_steps=run.env_step, episodes=len(run.log.rows), updates=run.updates,
                         success_rate=float(last["success_rate"]), mean_length=float(last["mean_length"]),
                         csv=str(run.log.csv_path), png=str(png) if png else None, checkpoint=str(ck),
                         wall_s=wall, buffer_sizes={k: len(b) for k, b in run.buffers.items()},
-                        buffer_memory_bytes=sum(b.memory_bytes for b in run.buffers.values()))
+                        buffer_memory_bytes=sum(b.memory_bytes for b in run.buffers.values()), evals=run.evals)

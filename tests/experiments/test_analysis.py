@@ -38,3 +38,20 @@ def test_threshold_step_waits_for_a_full_window_of_episodes():
     assert threshold_step(per, 1.0, min_episodes=1)[0] == 10.0
     hit, best, at = threshold_step({0: _rows([10, 20], [0.2, 0.4])}, 1.0, min_episodes=1)
     assert hit is None and best == 0.4 and at == 20.0
+
+
+def _evals(steps, rates):
+    return [{"env_step": s, "trials": 20, "success_rate": r} for s, r in zip(steps, rates)]
+
+
+def test_table_one_on_evaluation_trials_takes_the_first_checkpoint_at_100_percent():
+    from simlauncher.experiments.analysis import eval_table, table_one
+
+    evals = {("main", "pick_place", "simlauncher"): {0: _evals([0, 500, 1000], [0.5, 1.0, 1.0]),
+                                                     1: _evals([0, 500, 1000], [0.4, 0.9, 1.0])},
+             ("main", "pick_place", "ibrl"): {0: _evals([0, 500, 1000], [0.3, 0.6, 0.8]),
+                                              1: _evals([0, 500, 1000], [0.3, 0.6, 0.6])}}
+    table = table_one(evals, "main", evals=True)  # no 'episode' column needed: each row is already 20 trials
+    assert "| pick_place | 1000 | 100 ± 0 % (n=2) | 70 ± 10 % (n=2) |" in table
+    per_step = eval_table(evals, "main")
+    assert "| 500 | 95 ± 5 % (n=2) | 60 ± 0 % (n=2) |" in per_step

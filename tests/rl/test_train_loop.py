@@ -12,6 +12,7 @@ import pytest
 from simlauncher.nn.encoder import EncoderConfig, ImageEncoder
 from simlauncher.nn.heads import BCHead
 from simlauncher.rl.bc_io import load_bc_export, save_bc_export
+from simlauncher.rl.train_log import EpisodeLog
 from simlauncher.rl.train_loop import MissingInput, TrainConfig, run_training
 from simlauncher.rl import train_cli
 from simlauncher.task_spec import get_task
@@ -77,3 +78,36 @@ def test_missing_inputs_fail_clearly(inputs, tmp_path, capsys):
 def test_bc_method_runs_policy_only(inputs, tmp_path):
     r = run_training(TrainConfig(method="bc", steps=EP_LEN, bc=inputs["bc"], out_dir=str(tmp_path / "bc")), _env_factory)
     assert r.updates == 0 and r.episodes == 1 and r.env_steps == EP_LEN
+
+
+def _eval_cfg(inputs, tmp_path, name, **kw):
+    base = dict(task="pick_place", method="simlauncher", steps=30, bc=inputs["bc"], sim_demos=(inputs["sim"],),
+                real_demos=(inputs["real"],), out_dir=str(tmp_path / name), warmup_steps=8, batch_size=16,
+                checkpoint_every=20, agent_overrides=SMALL, buffer_capacity=1000)
+    return TrainConfig(**{**base, **kw})
+
+
+def test_evaluation_trials_do_not_change_the_training_run(inputs, tmp_path):
+    plain = run_training(_eval_cfg(inputs, tmp_path, "plain"), _env_factory)
+    evaluated = run_training(_eval_cfg(inputs, tmp_path, "eval", eval_every=10, eval_trials=2), _env_factory)
+    cols = ("env_step", "success", "length", "bc_frac", "q_mean")
+    rows = [[{k: r[k] for k in cols} for r in EpisodeLog.read_csv(x.csv)] for x in (plain, evaluated)]
+    assert rows[0] == rows[1]  # own env, own proposal RNG: trials leave no trace in training
+    assert [e["env_step"] for e in evaluated.evals] == [0, 10, 20, 30] and plain.evals == []
+    assert all(e["trials"] == 2 and 0 <= e["success_rate"] <= 1 for e in evaluated.evals)
+    assert len(EpisodeLog.read_csv(os.path.join(os.path.dirname(evaluated.csv), "evals.csv"))) == 4
+
+
+def test_bc_evaluations_repeat_exactly_on_the_held_out_scenes(inputs, tmp_path):
+    r = run_training(TrainConfig(method="bc", steps=2 * EP_LEN, bc=inputs["bc"], out_dir=str(tmp_path / "bc"),
+                                 eval_every=EP_LEN, eval_trials=2), _env_factory)
+    assert len(r.evals) == 3
+    assert len({(e["successes"], e["mean_length"]) for e in r.evals}) == 1  # same policy, same scenes
+
+
+def test_resumed_run_keeps_the_evaluations_up_to_its_checkpoint(inputs, tmp_path):
+    from dataclasses import replace
+
+    cfg = _eval_cfg(inputs, tmp_path, "resume", steps=20, eval_every=10, eval_trials=1)
+    assert [e["env_step"] for e in run_training(cfg, _env_factory).evals] == [0, 10, 20]
+    assert [e["env_step"] for e in run_training(replace(cfg, steps=30), _env_factory).evals] == [0, 10, 20, 30]
