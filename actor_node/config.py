@@ -54,6 +54,10 @@ class ActorConfig:
     """Label written into every bag's metadata (e.g. human_teleop, scripted_teleop_standin); empty: the mode."""
     actor_id: str = ""
     """Unique id of this actor session (empty: robot name + random suffix); sequence numbers are per id."""
+    drain_timeout_s: float = 10.0
+    """When the actor stops by itself (max_episodes, collect target), wait up to this long for the learner to
+    acknowledge the transitions still pending (resending them), so the last episode is not lost (0: exit at
+    once; what stays unacknowledged is counted in actor_summary.json)."""
     command_delay_ms: float = 0.0
     """Wall-clock mode: publish each command this long after its observation's stamp (0: as soon as it is
     computed). With a sim or trigger-stamped cameras on a regular tick grid, commands then leave on that
@@ -66,6 +70,8 @@ class ActorConfig:
     def __post_init__(self) -> None:
         if not 0 <= self.realtime_priority <= 99:
             raise ValueError(f"realtime_priority must be 0 (off) or 1-99, got {self.realtime_priority}")
+        if self.drain_timeout_s < 0:
+            raise ValueError(f"drain_timeout_s must be ≥ 0, got {self.drain_timeout_s}")
         if not 0.0 <= self.command_delay_ms < 1000.0:
             raise ValueError(f"command_delay_ms must be in [0, 1000), got {self.command_delay_ms}")
         if self.mode not in MODES:

@@ -331,8 +331,8 @@ def _build_node(cfg_args):
                     f"weights=v{self.core.weights_version} bc/rl={e.sources.get('bc', 0)}/{e.sources.get('rl', 0)}")
             if out.stop:
                 self.get_logger().info(f"done: {self.core.episodes} episodes, {self.core.successes} successes")
-                self._state = "stopped"
-                raise SystemExit(0)
+                self._state, self._drain_deadline = "draining", time.monotonic() + self.cfg.drain_timeout_s
+                self._exit_when_drained()
             if out.reset:
                 self._state = "reset"
                 self._retry_timer.reset()
@@ -376,8 +376,21 @@ def _build_node(cfg_args):
             for batch in self.core.outbox.due():
                 self.tr_pub.publish(record_to_msg(batch.payload))
 
+        def _exit_when_drained(self):
+            """Stop once the learner holds every sent transition (or the drain timeout passed: say how many not)."""
+            pending = self.core.outbox.pending_transitions
+            if pending and time.monotonic() < self._drain_deadline:
+                return
+            if pending:
+                self.get_logger().warning(f"stopping with {pending} transitions unacknowledged after "
+                                          f"{self.cfg.drain_timeout_s:.0f} s (is the learner running?)")
+            self._state = "stopped"
+            raise SystemExit(0)
+
         def _housekeeping(self):
             self._send_due()
+            if self._state == "draining":
+                self._exit_when_drained()
             self._warn_if_starved()
             self._ticks = getattr(self, "_ticks", -1) + 1
             if self._ticks % 5:  # resends at 5 Hz, diagnostics at 1 Hz (percentiles cost ~1 ms of the loop's core)

@@ -173,3 +173,18 @@ def test_actor_restart_keeps_buffers_and_malformed_records_are_counted(robot, no
     assert learner_stat("buffer_online") >= steps_before + 10
     assert actor2.alive()
     node.destroy_node()
+
+
+def test_actor_stopping_after_its_episodes_leaves_no_transition_unacknowledged(robot, node_procs, stack_artifacts,
+                                                                              tmp_path):
+    learner = node_procs("simlauncher-learner", _learner_args(stack_artifacts, tmp_path))
+    actor = node_procs("simlauncher-actor", _actor_args(stack_artifacts, tmp_path, "actor")
+                       + ["-p", "max_episodes:=2", "-p", "max_episode_steps:=15"])
+    learner.wait_for_log("learner ready", timeout=120)
+    # max_episodes: the actor stops by itself, after the learner acknowledged the last episode's transitions
+    assert actor.proc.wait(timeout=240) == 0, actor.log_text()[-3000:]
+    summary = json.loads((tmp_path / "actor" / "actor_summary.json").read_text())
+    assert summary["outbox_pending_transitions"] == 0
+    assert summary["outbox_acked_transitions"] == summary["env_steps"] > 0
+    learner.proc.send_signal(signal.SIGINT)
+    assert learner.proc.wait(timeout=60) == 0, learner.log_text()[-3000:]
