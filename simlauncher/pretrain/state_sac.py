@@ -436,18 +436,36 @@ def train_state_sac(cfg: SACTrainConfig, run_dir: str | Path, env_factory: EnvFa
             **info, **metrics, "wall_s": time.time() - t0}
 
 
+def _online_updates(learner: _Learner, sampler: MixedSampler, n: int) -> dict:
+    """``n`` agent updates, each followed by the demo losses on that minibatch's demo rows."""
+    cfg, metrics = learner.cfg, {}
+    for _ in range(n):
+        batch = sampler.sample()
+        metrics.update(learner.agent.update([batch]))
+        demo_rows = {k: v[batch["source"] == 0] for k, v in batch.items()}  # source 0 = "demos"
+        metrics.update(demo_regulariser_step(learner.agent, demo_rows, cfg.sac.bc_weight, cfg.sac.grip_margin))
+        learner.updates += 1
+    return metrics
+
+
+def _save_hybrid(pool: EnvPool, learner: _Learner, run: RunDir) -> None:
+    ep = pool.pop_recorded()
+    if ep is not None and learner.hybrid_saved < learner.cfg.hybrid_episodes:
+        ep.save(run.path / "hybrid" / f"ep_{learner.hybrid_saved:05d}")
+        learner.hybrid_saved += 1
+
+
 def _train_loop(cfg, run, pool, learner, policy, eval_env, progress, tqdm) -> dict:
     sampler = learner.sampler(cfg.seed + learner.updates)
     collectors = [EpisodeCollector(None, learner.online, cfg.sac.gamma) for _ in pool.envs]
     episode_ids = list(range(learner.next_episode_id, learner.next_episode_id + len(pool.envs)))
     learner.next_episode_id += len(pool.envs)
-    start_time, start_steps, credit = time.time(), learner.env_steps, 0.0
+    clock = (time.time(), learner.env_steps)
+    credit, metrics, last_eval = 0.0, {}, float("nan")
     next_log = (learner.env_steps // cfg.log_every + 1) * cfg.log_every
     next_ckpt = (learner.env_steps // cfg.checkpoint_every + 1) * cfg.checkpoint_every
     bar = tqdm(total=cfg.total_env_steps, initial=learner.env_steps, desc=f"state sac {cfg.task}", disable=not progress,
                unit="step")
-    metrics: dict = {}
-    last_eval = float("nan")
     while learner.env_steps < cfg.total_env_steps:
         if cfg.hybrid_episodes and learner.env_steps >= learner.hybrid_saved * cfg.total_env_steps / cfg.hybrid_episodes:
             pool.start_recording({"source": "hybrid", "profile": cfg.profile, "train_env_steps": learner.env_steps,
@@ -455,35 +473,35 @@ def _train_loop(cfg, run, pool, learner, policy, eval_env, progress, tqdm) -> di
         pool.env_steps = learner.env_steps
         _step_envs(pool, learner, collectors, episode_ids)
         learner.env_steps = pool.env_steps
-        ep = pool.pop_recorded()
-        if ep is not None and learner.hybrid_saved < cfg.hybrid_episodes:
-            ep.save(run.path / "hybrid" / f"ep_{learner.hybrid_saved:05d}")
-            learner.hybrid_saved += 1
-        # Credit, not a modulo: UTD 0.5 with 2 envs is one update per lock-step; a backlog never builds up
-        # before learning_starts.
+        _save_hybrid(pool, learner, run)
+        # Credit, not a modulo: UTD 0.5 with 2 envs is one update per lock-step; no backlog before learning_starts.
         credit = credit + len(pool.envs) * cfg.sac.updates_per_step if len(learner.online) >= cfg.learning_starts else 0.0
-        while credit >= 1.0:
-            batch = sampler.sample()
-            metrics.update(learner.agent.update([batch]))
-            demo_rows = {k: v[batch["source"] == 0] for k, v in batch.items()}  # source 0 = "demos"
-            metrics.update(demo_regulariser_step(learner.agent, demo_rows, cfg.sac.bc_weight, cfg.sac.grip_margin))
-            learner.updates += 1
-            credit -= 1.0
-        if learner.env_steps >= next_log or learner.env_steps >= cfg.total_env_steps:
+        metrics.update(_online_updates(learner, sampler, int(credit)))
+        credit -= int(credit)
+        done = learner.env_steps >= cfg.total_env_steps
+        if learner.env_steps >= next_log or done:
             next_log += cfg.log_every
-            metrics.update(_window_metrics(pool.finished[-cfg.success_window:]) if pool.finished else {})
-            metrics["env_steps_per_s"] = (learner.env_steps - start_steps) / max(time.time() - start_time, 1e-9)
-            metrics["updates"] = float(learner.updates)
-            is_ckpt = learner.env_steps >= next_ckpt or learner.env_steps >= cfg.total_env_steps
-            if is_ckpt and eval_env is not None:  # only checkpoint lines carry eval_success (no stale repeats)
+            is_ckpt = learner.env_steps >= next_ckpt or done
+            if is_ckpt and eval_env is not None:
                 last_eval = evaluate_policy(policy, eval_env, cfg.eval_episodes)
-            run.log(learner.env_steps, **metrics, **({"eval_success": last_eval} if is_ckpt and eval_env else {}))
-            bar.update(learner.env_steps - bar.n)
-            bar.set_postfix(success=f"{metrics.get('success_rate', 0):.2f}", eval=f"{last_eval:.2f}",
-                            grasp=f"{metrics.get('reached_stage1', 0):.2f}")
+            _log_point(run, pool, learner, metrics, clock, last_eval if is_ckpt and eval_env else None, last_eval, bar)
             if is_ckpt:
                 next_ckpt += cfg.checkpoint_every
                 learner.save(run, {"success_rate": metrics.get("success_rate"), "eval_success": last_eval})
                 run.plot(f"state policy (SAC + demos) — {cfg.task} ({cfg.profile})")
     bar.close()
-    return {**metrics, "eval_success": last_eval}
+    return {**metrics, **({} if np.isnan(last_eval) else {"eval_success": last_eval})}  # else keep the warm-start one
+
+
+def _log_point(run: RunDir, pool: EnvPool, learner: _Learner, metrics: dict, clock: tuple, eval_success, last_eval: float,
+               bar) -> None:
+    """One log line (training-window rates, throughput; ``eval_success`` only on checkpoint lines, so the curve
+    has no stale repeats) and the progress-bar postfix."""
+    cfg = learner.cfg
+    metrics.update(_window_metrics(pool.finished[-cfg.success_window:]) if pool.finished else {})
+    metrics["env_steps_per_s"] = (learner.env_steps - clock[1]) / max(time.time() - clock[0], 1e-9)
+    metrics["updates"] = float(learner.updates)
+    run.log(learner.env_steps, **metrics, **({} if eval_success is None else {"eval_success": eval_success}))
+    bar.update(learner.env_steps - bar.n)
+    bar.set_postfix(success=f"{metrics.get('success_rate', 0):.2f}", grasp=f"{metrics.get('reached_stage1', 0):.2f}",
+                    eval=f"{last_eval:.2f}")
