@@ -23,12 +23,14 @@ normaliser had seen no contact/velocity variation before the first touch (std ~0
 its ±10 clip exactly where precision matters.
 
 Run directory: as PPO's (config.json, log.jsonl, curves.png, checkpoints/ckpt_*.rec with ``meta["algo"] ==
-"sac"``, hybrid/ episodes) plus ``replay.npz`` (the online buffer at the newest checkpoint, for resuming).
+"sac"``, hybrid/ episodes) plus ``replay.npz`` (the online buffer at the newest checkpoint, for resuming) and
+``warm_start.json`` (demo count, warm-start losses and eval, seconds).
 Demos are re-collected on resume (seeded, a few seconds), not stored.
 """
 from __future__ import annotations
 
 import dataclasses
+import json
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -427,7 +429,10 @@ def train_state_sac(cfg: SACTrainConfig, run_dir: str | Path, env_factory: EnvFa
         if eval_env is not None:
             info["eval_success"] = evaluate_policy(policy, eval_env, cfg.eval_episodes)
         info["warm_start_s"] = time.time() - t0
-        run.log(0, **info)
+        # The warm-start numbers are one-offs: a JSON file, not curves (one-point panels would crowd curves.png).
+        (run.path / "warm_start.json").write_text(json.dumps(info, indent=2) + "\n")
+        if "eval_success" in info:
+            run.log(0, eval_success=info["eval_success"])
         learner.save(run, {"eval_success": info.get("eval_success")})  # ckpt_000000000: the warm-started policy
     print(f"state sac {cfg.task}: " + ", ".join(f"{k} {v:.3g}" for k, v in info.items()), flush=True)
     _drop_hybrid_after(run.path / "hybrid", learner.hybrid_saved)
@@ -441,7 +446,9 @@ def _online_updates(learner: _Learner, sampler: MixedSampler, n: int) -> dict:
     cfg, metrics = learner.cfg, {}
     for _ in range(n):
         batch = sampler.sample()
-        metrics.update(learner.agent.update([batch]))
+        step = learner.agent.update([batch])
+        step.pop("bc_target_frac", None)  # always 0 here: no bootstrap proposal
+        metrics.update(step)
         demo_rows = {k: v[batch["source"] == 0] for k, v in batch.items()}  # source 0 = "demos"
         metrics.update(demo_regulariser_step(learner.agent, demo_rows, cfg.sac.bc_weight, cfg.sac.grip_margin))
         learner.updates += 1

@@ -52,7 +52,7 @@ def _log(run):
 def test_demo_warm_start_beats_an_untrained_policy(sac_run, tmp_path):
     run, _ = sac_run
     log = _log(run)
-    assert log[0]["step"] == 0 and log[0]["demo_episodes"] == 20
+    assert log[0]["step"] == 0 and json.loads((run / "warm_start.json").read_text())["demo_episodes"] == 20
     cold = train_state_sac(_cfg(200, demo_episodes=1, offline_updates=0, bc_steps=0, eval_episodes=10), tmp_path / "cold",
                            make_near, progress=False)
     cold_log = _log(tmp_path / "cold")
@@ -64,7 +64,7 @@ def test_demo_warm_start_beats_an_untrained_policy(sac_run, tmp_path):
 def test_run_dir_has_config_log_curves_checkpoints_hybrid_and_replay(sac_run):
     run, out = sac_run
     assert out["env_steps"] == 1200 and out["updates"] > 400
-    for name in ("config.json", "log.jsonl", "curves.png", "replay.npz"):
+    for name in ("config.json", "log.jsonl", "curves.png", "replay.npz", "warm_start.json"):
         assert (run / name).is_file(), name
     # ckpt 0 is the warm-started policy (BC + offline updates), before any online step
     assert sorted(p.name for p in (run / "checkpoints").glob("ckpt_*.rec")) == [
