@@ -216,6 +216,34 @@ def plot_group(runs: dict[Key, dict[int, list[dict]]], group: str, task: str, pn
     return png
 
 
+def plot_evals(evals: dict[Key, dict[int, list[dict]]], group: str, task: str, png: Path) -> Path | None:
+    """PNG: evaluation success (deterministic trials on the held-out scenes) vs env steps, mean ± std over seeds."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    labels = [lab for lab in _labels(evals, group) if (group, task, lab) in evals]
+    if not labels:
+        return None
+    fig, ax = plt.subplots(figsize=(6.5, 4))
+    for lab in labels:
+        per = evals[(group, task, lab)]
+        steps = np.asarray(sorted({r["env_step"] for rows in per.values() for r in rows}), float)
+        m, s, _ = seed_stats(per, steps, "success_rate")
+        line, = ax.plot(steps, m, "o-", label=f"{lab} ({len(per)} seeds)")
+        ax.fill_between(steps, m - s, m + s, color=line.get_color(), alpha=0.2)
+    trials = int(next(iter(evals[(group, task, labels[0])].values()))[0]["trials"])
+    ax.set(xlabel="env steps", ylabel=f"evaluation success ({trials} trials)", ylim=(-0.02, 1.02),
+           title=f"{task} — {group}: evaluation trials (mean ± std over seeds)")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    png.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(png, dpi=80)
+    plt.close(fig)
+    return png
+
+
 def export(suite: Suite) -> dict:
     """Copy CSVs and run records into ``results_dir``, draw the PNGs, write ``summary.md``; returns paths."""
     runs = load_runs(suite)
@@ -238,6 +266,8 @@ def export(suite: Suite) -> dict:
              f"in the tables): {', '.join(running)}" if running else "") + ".", "",
              "## Final running success per run group", "", final_table(suite, runs)]
     evals = load_runs(suite, name="evals.csv")
+    pngs += [p for g, t in sorted({(g, t) for g, t, _ in evals})
+             if (p := plot_evals(evals, g, t, res_dir / f"{g}_{t}_evals.png"))]
     for group in sorted({g for g, _, _ in runs}):
         if any(k[0] == group and k[2] == "simlauncher" for k in evals):
             parts += ["", f"## Table I analog — group `{group}`, evaluation trials (deterministic, held-out scenes)",

@@ -55,3 +55,12 @@ def test_table_one_on_evaluation_trials_takes_the_first_checkpoint_at_100_percen
     assert "| pick_place | 1000 | 100 ± 0 % (n=2) | 70 ± 10 % (n=2) |" in table
     per_step = eval_table(evals, "main")
     assert "| 500 | 95 ± 5 % (n=2) | 60 ± 0 % (n=2) |" in per_step
+
+
+def test_evaluation_curves_are_drawn_per_group_and_task(tmp_path):
+    from simlauncher.experiments.analysis import plot_evals
+
+    evals = {("main", "pick_place", "simlauncher"): {0: _evals([0, 500], [0.5, 1.0]), 1: _evals([0, 500], [0.4, 0.9])}}
+    png = plot_evals(evals, "main", "pick_place", tmp_path / "e.png")
+    assert png.is_file() and png.stat().st_size > 1000
+    assert plot_evals(evals, "main", "dex_grasp", tmp_path / "none.png") is None
