@@ -7,6 +7,9 @@ env step), whereas SAC at update-to-data 1 costs a 256-batch actor + twin-critic
 wall-clock winner is the on-policy method that spends its time in the simulator. PPO also takes the
 hybrid action natively: a Gaussian over the continuous Δ-TCP/Δ-hand dims and a 3-way categorical over
 the gripper {close, stay, open} — no relaxation needed. This is PartManip's choice too (PPO teacher).
+That argument holds only while PPO's own exploration finds the reward: for the upright toast and can it never
+found the grasp (docs/pretrain.md, attempts 7-14), so those tasks use demo-seeded SAC (``state_sac.py``,
+``pretrain state --algo sac``), whose slower steps are paid back by not having to search.
 
 Action repeat (``action_repeat`` control steps per policy decision, dense rewards summed) shortens the
 effective horizon; the stored hybrid episodes keep every control step.
