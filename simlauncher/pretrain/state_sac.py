@@ -39,11 +39,11 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
+from simlauncher.nn.heads import gripper_index
 from simlauncher.pretrain.envs import EnvFactory, default_env_factory, state_vector
 from simlauncher.pretrain.runs import RunDir
 from simlauncher.pretrain.state_train import CKPT_KIND, EnvPool, _drop_hybrid_after, _window_metrics
 from simlauncher.pretrain.storage import StorageError, load_arrays, save_arrays
-from simlauncher.nn.heads import gripper_index
 from simlauncher.rl.agent import Agent
 from simlauncher.rl.buffers import EpisodeCollector, MixedSampler, ReplayBuffer, episode_mc_returns
 from simlauncher.rl.config import AgentConfig
@@ -244,7 +244,9 @@ def collect_demo_buffer(cfg: SACTrainConfig, env_factory: EnvFactory, scaler: St
         if ep["success"]:
             episodes.append(ep)
     if not episodes:
-        raise RuntimeError(f"the scripted expert succeeded in 0/{tries} {cfg.task} episodes: no demos to seed SAC with")
+        # ValueError: the CLI prints it as one line (a broken --expert-factory or profile is an input problem)
+        raise ValueError(f"the scripted expert succeeded in 0/{tries} {cfg.task} episodes in {cfg.profile!r}: "
+                         "no demos to seed SAC with")
     buf = ReplayBuffer(sum(len(e["action"]) for e in episodes), scaler.offset.shape[0], task.action_dim,
                        np.float32, "demos")
     for i, e in enumerate(episodes):
