@@ -15,7 +15,7 @@ bound on the TD target (``AgentConfig.mc_lower_bound``: demo rows know their ret
 Warm start, before the first online step: ``offline_updates`` agent updates on the demos, then ``bc_steps`` of
 behaviour cloning of the actor's mean onto the demo actions (the gripper is chosen by the gripper critic's
 argmax). After every agent update (offline and online) two demo losses take one step each on the demo rows of
-the minibatch: BC of the actor (``bc_weight``, TD3+BC-like) and DQfD's large-margin loss for the gripper
+the minibatch: BC of the actor (``bc_weight``, TD3+BC-like; 10 keeps the deterministic policy from swinging) and DQfD's large-margin loss for the gripper
 critic (``grip_margin``). Without them plain RLPD lost the BC start within 10k steps (attempt 15a: 5/10 → 0/10).
 
 Inputs are scaled by fixed physical ranges per state name (``StateScaler``), not running statistics: PPO's
@@ -88,10 +88,12 @@ class SACConfig:
     gripper_epsilon: float = 0.01
     """ε-greedy exploration of the gripper command when acting stochastically. 0.01, not the RL default 0.1:
     a random 'open' in 3 % of carry steps dropped the toast in most training episodes (attempt 15a)."""
-    bc_weight: float = 2.0
+    bc_weight: float = 10.0
     """Weight of a behaviour-cloning loss ‖tanh μ(s) − a‖² on the demo rows of each minibatch, stepped after
-    every agent update with the actor's own Adam (so it adds to the SAC actor loss like TD3+BC's term; 2 ≈
-    TD3+BC's α = 2.5 at the |Q| ≈ 5 seen here). 0: plain RLPD, which lost the BC start (attempt 15a)."""
+    every agent update with the actor's own Adam (so it adds to the SAC actor loss like TD3+BC's term).
+    10: dex_grasp 100 % with seeds 0 and 1, pick_insert 100 % (runs 19-21); at 2 (runs 15b-18, ≈ TD3+BC's
+    α = 2.5 at |Q| ≈ 5) dex_grasp's deterministic policy swung 36-100 % between checkpoints. 0: plain RLPD,
+    which lost the BC start (attempt 15a)."""
     grip_margin: float = 0.5
     """DQfD large-margin loss on the demo rows for the gripper critic: Q(s, a_demo) ≥ Q(s, a) + margin for
     the other commands (scaled-reward units; 0: off). Keeps the demo's close/open where the demos are."""
