@@ -299,6 +299,7 @@ class Agent:
         for prefix, opt in self._optimizers().items():
             load_optimizer_arrays(prefix, opt, arrays)
         with torch.no_grad():
-            self.log_alpha.copy_(torch.as_tensor(arrays["log_alpha"]))
-        self.num_updates = int(arrays["num_updates"])
+            # record files (msgs_py.records) store 0-d arrays as shape [1]: accept either
+            self.log_alpha.copy_(torch.as_tensor(arrays["log_alpha"]).reshape(self.log_alpha.shape))
+        self.num_updates = int(np.asarray(arrays["num_updates"]).reshape(()))
         self.gen.set_state(torch.as_tensor(arrays["torch_rng"], dtype=torch.uint8))

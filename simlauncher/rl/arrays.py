@@ -53,7 +53,8 @@ def load_optimizer_arrays(prefix: str, opt: torch.optim.Optimizer, arrays: dict[
         if not key.startswith(prefix):
             continue
         idx, name = key[len(prefix):].split(".", 1)
-        state.setdefault(int(idx), {})[name] = torch.as_tensor(np.asarray(arr)).clone()
+        value = np.asarray(arr).reshape(()) if name == "step" else np.asarray(arr)  # records store 0-d as [1]
+        state.setdefault(int(idx), {})[name] = torch.as_tensor(value).clone()
     sd["state"] = state
     opt.load_state_dict(sd)
 

@@ -67,6 +67,19 @@ def test_checkpoint_roundtrip_gives_identical_actions(tmp_path):
     assert ma == pytest.approx(mb)  # optimiser moments and temperature restored as well
 
 
+def test_checkpoint_scalars_stored_as_shape_1_load_too():
+    """Record files (msgs_py.records) keep 0-d arrays as [1]; the agent must take its scalars either way."""
+    task = get_task("pick_place")
+    cfg, _ = method_config("simlauncher", task, **SMALL)
+    a = Agent(cfg, task, 12, BCPolicy(BCHead(12, task, (16,))), seed=1)
+    a.update([_batch(12, 4, seed=0)])
+    arrays = {k: (v.reshape(1) if np.asarray(v).ndim == 0 else v) for k, v in a.state_arrays().items()}
+    b = Agent(cfg, task, 12, BCPolicy(BCHead(12, task, (16,))), seed=2)
+    b.load_state_arrays(arrays)
+    assert b.num_updates == 1 and b.log_alpha.shape == () and float(b.log_alpha) == float(a.log_alpha)
+    b.update([_batch(12, 4, seed=1)])  # the restored Adam steps are scalars again
+
+
 def test_policy_arrays_move_actor_critics_and_gripper_critic():
     task = get_task("pick_place")
     cfg, _ = method_config("rlpd", task, **SMALL)
