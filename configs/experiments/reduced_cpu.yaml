@@ -20,7 +20,7 @@ train:
   warmup_steps: 500
   checkpoint_every: 500
   agent_overrides: {actor_bc_init_steps: 0, offline_updates: 0, mc_lower_bound: false, backup_entropy: true,
-                    actor_update_after: 0, actor_lr: null}
+                    actor_update_after: 0, actor_lr: null, gripper_epsilon: 0.1}
 tasks:
   pick_place:
     sim_bc: runs/exp/pick_place/bc_sim/bc_policy.rec

@@ -20,6 +20,8 @@ train:
   checkpoint_every: 500
   eval_every: 1000
   eval_trials: 20
+  # what the suite ran with (the default became 0.02 afterwards, on probes p14/p15; docs/rl.md)
+  agent_overrides: {gripper_epsilon: 0.1}
 tasks:
   pick_place:
     sim_bc: runs/exp/pick_place/bc_sim/bc_policy.rec

@@ -20,7 +20,7 @@ train:
   warmup_steps: 500
   checkpoint_every: 500
   # what the suite ran with (the default was raised to 20 000 afterwards, on the end-to-end run's evidence)
-  agent_overrides: {actor_update_after: 3000}
+  agent_overrides: {actor_update_after: 3000, gripper_epsilon: 0.1}
 tasks:
   pick_place:
     sim_bc: runs/exp/pick_place/bc_sim/bc_policy.rec

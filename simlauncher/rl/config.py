@@ -67,8 +67,12 @@ class AgentConfig:
     grasp_penalty: float = -0.02
     """Added to the gripper critic's reward when the gripper command is not 'stay' (HIL-SERL: −0.02), so an
     untrained gripper critic learns that 'stay' is the default and opening mid-carry costs something."""
-    gripper_epsilon: float = 0.1
-    """ε-greedy exploration of the gripper when acting stochastically."""
+    gripper_epsilon: float = 0.02
+    """ε-greedy exploration of the gripper when acting stochastically (a uniformly random open/stay/close).
+    0.02, not 0.1: at 10 Hz a random command in every 10th step opens the gripper during a 40-step carry with
+    probability 1 − (1 − 0.1/3)^40 ≈ 74 %. Measured on pick_place, same runs with only ε changed (probes
+    p14/p15, docs/rl.md): training-episode success 9/25 → 23/34 (seed 0) and 18/30 → 17/29 (seed 1), 49 % →
+    63 % pooled; evaluation trials unchanged within noise."""
     rl_enabled: bool = True
     """False for the plain BC method: no updates, the BC policy acts."""
     proposal_q: str = "min"
