@@ -141,7 +141,7 @@ def main(argv: list[str]) -> int:
     p.add_argument("--skip-node", action="store_true", help="only the in-process step benchmark")
     p.add_argument("--skip-step", action="store_true", help="only the node's period measurement")
     p.add_argument("--segmentation", action="store_true", help="the period probe also subscribes to segmentation_gt")
-    p.add_argument("--realtime", type=int, default=0, help="the node's realtime_priority (0: normal scheduling)")
+    p.add_argument("--realtime", type=int, default=0, help="the node's realtime_priority (0: normal scheduling, this benchmark's default; the node's own default is 20)")
     p.add_argument("--probe-realtime", action="store_true", help="the subscriber probe also runs SCHED_FIFO (a real-time consumer)")
     args = p.parse_args(argv)
     print(f"load average before: {os.getloadavg()[0]:.2f}")

@@ -59,8 +59,10 @@ class SimNodeConfig:
     """Frame of tcp_pose (the robot base)."""
     rgb_samples: int = -1
     """RGB multisampling: -1 = the MJCF's 4 (the images pre-training saw), 0 = off (~2x cheaper step, aliased)."""
-    realtime_priority: int = 0
-    """Wall-clock: SCHED_FIFO priority 1-99 for the control thread (0 = normal scheduling; needs CAP_SYS_NICE)."""
+    realtime_priority: int = 20
+    """Wall-clock: SCHED_FIFO priority 1-99 for the control thread (0 = normal scheduling). 20 by default, as robot
+    drivers run their loops: at normal scheduling the 10 Hz period missed its p99 < 5 ms goal in 3 of 6 idle
+    runs, with SCHED_FIFO in none of 3 (docs/bench/sim.md). Without CAP_SYS_NICE the node warns and runs normally."""
     menagerie_path: str = ""
     """A mujoco_menagerie checkout whose Panda (+ LEAP right hand) replaces the built-in robot ('' = built-in)."""
     scripted_teleop: str = ""
