@@ -2,7 +2,7 @@
 
 BC policies see what the real pipeline feeds the actor: RGB masked with the sim's ground-truth
 segmentation through ``simlauncher.masking.apply_mask`` (the tracker's stand-in in simulation).
-Episode k resets with seed ``seed * 1_000_003 + k``, so two policies are compared on the same scenes.
+Episode k resets with seed ``seed * 1_000_003 + k`` (simlauncher.rl.evaluation), so two policies are compared on the same scenes.
 """
 from __future__ import annotations
 
@@ -11,10 +11,9 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-
 from simlauncher.masking import apply_mask
 from simlauncher.pretrain.envs import resolve_factory
+from simlauncher.rl.evaluation import run_trials
 
 
 @dataclass(frozen=True)
@@ -59,27 +58,17 @@ def _actor(cfg: EvalConfig):
 def evaluate(cfg: EvalConfig, out: str | Path | None = None, progress: bool = True) -> dict:
     """Run ``cfg.episodes`` episodes; returns (and optionally writes as JSON) success rate and lengths."""
     import torch
-    from tqdm import tqdm
 
     torch.set_num_threads(1)
     act = _actor(cfg)
     env = resolve_factory(cfg.env_factory)(cfg.task, profile=cfg.profile, image_size=cfg.image_size,
                                            render=cfg.kind == "bc", seed=cfg.seed)
-    results, t0 = [], time.time()
-    for k in tqdm(range(cfg.episodes), desc=f"eval {cfg.kind} {cfg.task}/{cfg.profile}", disable=not progress):
-        obs, _ = env.reset(seed=cfg.seed * 1_000_003 + k)
-        success, steps = False, 0
-        while True:
-            obs, _r, terminated, truncated, info = env.step(act(obs))
-            steps += 1
-            success = success or bool(info.get("success", False))
-            if terminated or truncated:
-                break
-        results.append((success, steps))
+    t0 = time.time()
+    res = run_trials(env, act, cfg.episodes, base=cfg.seed,
+                     desc=f"eval {cfg.kind} {cfg.task}/{cfg.profile}" if progress else None)
     summary = {"policy": str(cfg.policy), "kind": cfg.kind, "task": cfg.task, "profile": cfg.profile,
-               "episodes": cfg.episodes, "seed": cfg.seed, "success_rate": float(np.mean([s for s, _ in results])),
-               "successes": int(sum(s for s, _ in results)), "mean_length": float(np.mean([n for _, n in results])),
-               "wall_s": time.time() - t0}
+               "episodes": cfg.episodes, "seed": cfg.seed, "success_rate": res["success_rate"],
+               "successes": res["successes"], "mean_length": res["mean_length"], "wall_s": time.time() - t0}
     if out is not None:
         Path(out).parent.mkdir(parents=True, exist_ok=True)
         Path(out).write_text(json.dumps(summary, indent=2) + "\n")

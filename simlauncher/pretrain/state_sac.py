@@ -47,6 +47,7 @@ from simlauncher.pretrain.storage import StorageError, load_arrays, save_arrays
 from simlauncher.rl.agent import Agent
 from simlauncher.rl.buffers import EpisodeCollector, MixedSampler, ReplayBuffer, episode_mc_returns
 from simlauncher.rl.config import AgentConfig
+from simlauncher.rl.evaluation import run_trials
 from simlauncher.task_spec import TaskSpec, get_task
 
 DEMO_SEED = 4242
@@ -318,15 +319,7 @@ def demo_regulariser_step(agent: Agent, rows: dict, bc_weight: float, grip_margi
 
 def evaluate_policy(policy: SACStatePolicy, env, episodes: int, base_seed: int = CHECK_SEED) -> float:
     """Deterministic success rate over ``episodes`` seeded episodes (the checkpoint curve ``eval_success``)."""
-    wins = 0
-    for k in range(episodes):
-        obs, _ = env.reset(seed=base_seed * 1_000_003 + k)
-        for _ in range(policy.task.max_episode_steps):
-            obs, _r, term, trunc, info = env.step(policy.act(obs, True))
-            if term or trunc:
-                break
-        wins += bool(info.get("success", False))
-    return wins / max(episodes, 1)
+    return run_trials(env, lambda obs: policy.act(obs, True), episodes, base=base_seed)["success_rate"]
 
 
 # --- training ----------------------------------------------------------------------------------------------

@@ -23,11 +23,16 @@ def eval_scene_seed(k: int, base: int = EVAL_SEED) -> int:
     return base * 1_000_003 + k
 
 
-def run_trials(env, act: Callable[[dict], np.ndarray], trials: int, base: int = EVAL_SEED) -> dict:
-    """``trials`` episodes of ``act(obs) -> action`` on ``env``; returns successes, success rate and mean length."""
+def run_trials(env, act: Callable[[dict], np.ndarray], trials: int, base: int = EVAL_SEED,
+               desc: str | None = None) -> dict:
+    """``trials`` episodes of ``act(obs) -> action`` on ``env``, episode k on scene ``eval_scene_seed(k, base)``;
+    returns successes, success rate and mean length. ``desc``: show a progress bar with this label. The one
+    episode loop behind evaluation trials, ``pretrain eval`` and the SAC state policy's checkpoint evaluation."""
     if trials <= 0:
         raise ValueError(f"evaluation needs at least one trial, got {trials}")
-    results = [_trial(env, act, eval_scene_seed(k, base)) for k in range(trials)]
+    from tqdm import tqdm
+
+    results = [_trial(env, act, eval_scene_seed(k, base)) for k in tqdm(range(trials), desc=desc, disable=desc is None)]
     successes = sum(s for s, _ in results)
     return {"trials": trials, "successes": successes, "success_rate": successes / trials,
             "mean_length": float(np.mean([n for _, n in results]))}
