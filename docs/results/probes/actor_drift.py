@@ -1,0 +1,60 @@
+"""How far a training run's RL actor has moved from the BC policy, and what its critics think of that.
+
+    MUJOCO_GL=egl .venv/bin/python docs/results/probes/actor_drift.py runs/probe4/d8_anchor10_online
+
+Loads the run's latest checkpoint (config, agent, online buffer) and, on up to 512 states of each buffer
+(R, D_sim, D_real), prints per action dimension the mean |tanh μ(s) − a_bc(s)|, the mean |action| of
+both, and the ensemble-reduced Q of the actor's mean action, the BC action and the stored action.
+Used for the dex_grasp actor probes (docs/rl.md "Fourth round").
+"""
+from __future__ import annotations
+
+import dataclasses
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from simlauncher.rl.arrays import load_npz
+from simlauncher.rl.train_loop import TrainConfig, _Run
+
+
+def load_run(out: Path) -> _Run:
+    """The run of ``out`` as its latest checkpoint left it."""
+    ck = out / json.loads((out / "latest.json").read_text())["checkpoint"]
+    saved = load_npz(ck / "loop.npz")[1]["config"]
+    names = {f.name for f in dataclasses.fields(TrainConfig)}
+    cfg = TrainConfig(**{k: tuple(v) if isinstance(v, list) else v for k, v in saved.items() if k in names})
+    run = _Run(cfg, None)
+    if not run.resume():
+        raise SystemExit(f"{out}: no checkpoint to load")
+    return run
+
+
+@torch.no_grad()
+def report(run: _Run, samples: int = 512) -> None:
+    agent = run.agent
+    for name in ("online", "sim", "real"):
+        buf = run.buffers.get(name)
+        if buf is None or len(buf) == 0:
+            continue
+        idx = np.random.default_rng(0).choice(len(buf), min(len(buf), samples), replace=False)
+        s = torch.as_tensor(buf.state[idx]).float()  # buffers store features as float16
+        mu = torch.tanh(agent.actor.net(s).chunk(2, -1)[0])
+        a_bc = run.bc.act_tensor(s)[:, : agent.ac]
+        a_data = torch.as_tensor(buf.action[idx])[:, : agent.ac]
+        q = {k: agent._reduce(agent.critic(s, a)).mean().item() for k, a in (("mu", mu), ("bc", a_bc), ("data", a_data))}
+        win = (agent._reduce(agent.critic(s, mu)) > agent._reduce(agent.critic(s, a_bc))).float().mean().item()
+        print(f"{name} ({len(buf)} rows)")
+        print("  |mu - a_bc| per dim:", np.round((mu - a_bc).abs().mean(0).numpy(), 3))
+        print("  |mu| per dim:       ", np.round(mu.abs().mean(0).numpy(), 2))
+        print("  |a_bc| per dim:     ", np.round(a_bc.abs().mean(0).numpy(), 2))
+        print(f"  Q(mu) {q['mu']:.3f}  Q(a_bc) {q['bc']:.3f}  Q(stored) {q['data']:.3f}  Q(mu) > Q(a_bc) on {win:.0%}")
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2:
+        raise SystemExit(__doc__)
+    report(load_run(Path(sys.argv[1])))
