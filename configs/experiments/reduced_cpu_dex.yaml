@@ -1,11 +1,11 @@
 # Dex Grasp (Franka + LEAP hand, 14-D continuous action, no gripper critic) under the evaluation protocol of
-# reduced_cpu_eval: 3000 env steps, 2 seeds, evaluation trials every 1000 steps. Inputs from
+# reduced_cpu_eval: 3000 env steps, 3 seeds, evaluation trials every 1000 steps. Inputs from
 #   scripts/prep_task_inputs.sh dex_grasp runs/pre2/s19_dex_seed1_bc10 1500
 # (D_sim: 100 success-only rollouts of the SAC state policy, post-rendered; BC 1500 steps; D_real: 20
 # successful BC rollouts in `real`; 20 stand-in human demos in `real`). docs/results.md "Dex Grasp".
 #   simlauncher experiment configs/experiments/reduced_cpu_dex.yaml
 name: reduced_cpu_dex
-description: dex_grasp, 2 seeds, 3000 steps, SimLauncher / IBRL / RLPD / BC with evaluation trials every 1000 steps.
+description: dex_grasp, 3 seeds, 3000 steps, SimLauncher / IBRL / RLPD / BC with evaluation trials every 1000 steps.
 out_dir: runs/experiments/reduced_cpu_dex
 results_dir: docs/results/reduced_cpu_dex
 workers: 2
@@ -31,4 +31,4 @@ tasks:
 groups:
   - name: main
     methods: [simlauncher, ibrl, rlpd, bc]
-    seeds: [0, 1]
+    seeds: [0, 1, 2]
