@@ -4,7 +4,7 @@
 # stays the distilled BC policy for the whole 3000 steps: actor_update_after 20 000). docs/results.md.
 #   simlauncher experiment configs/experiments/reduced_cpu_eval.yaml
 name: reduced_cpu_eval
-description: pick_place, 2 seeds, 3000 steps, SimLauncher / IBRL / BC with evaluation trials every 1000 steps.
+description: pick_place, 3 seeds, 3000 steps, SimLauncher / IBRL / RLPD / BC with evaluation trials every 1000 steps.
 out_dir: runs/experiments/reduced_cpu_eval
 results_dir: docs/results/reduced_cpu_eval
 workers: 2
@@ -31,5 +31,8 @@ tasks:
     human_demos: runs/exp/pick_place/human0
 groups:
   - name: main
-    methods: [simlauncher, ibrl, bc]
-    seeds: [0, 1]
+    methods: [simlauncher, ibrl, rlpd, bc]
+    seeds: [0, 1, 2]
+  - name: ablations
+    methods: [no_sim_demo, no_real_demo, no_action_proposal]
+    seeds: [0]
