@@ -158,8 +158,6 @@ def train_bc(cfg: BCConfig, sources, run_dir: str | Path, resume: bool = True, p
     """Train (or resume) BC on the bags in ``sources``; writes ``run_dir/bc_policy.rec`` and returns metrics."""
     from tqdm import tqdm
 
-    from simlauncher.rl.bc_io import save_bc_export
-
     torch.set_num_threads(1)
     torch.manual_seed(cfg.seed)
     task = get_task(cfg.task)
@@ -195,10 +193,45 @@ def train_bc(cfg: BCConfig, sources, run_dir: str | Path, resume: bool = True, p
             save_arrays(run.checkpoint_path(step), CKPT_KIND, arrays, meta)
             run.plot(f"BC — {cfg.task}")
     bar.close()
-    export = save_bc_export(run.path / EXPORT_NAME, model.encoder, model.head, task,
-                            {"bc_config": json_safe(dataclasses.asdict(cfg)), "demos": data.episodes, "pairs": int(n), "steps": step})
+    export = _export(run.path / EXPORT_NAME, model, cfg, step, demos=data.episodes, pairs=int(n))
     return {"steps": step, "demos": data.episodes, "pairs": int(n), "export": str(export), **stats,
             "steps_per_s": (step - s0) / max(time.time() - t0, 1e-9)}
+
+
+def _export(path: Path, model: VisuomotorBC, cfg: BCConfig, step: int, **meta) -> Path:
+    """Write ``model`` as the BC export RL loads (encoder + head + the BC config and ``meta``)."""
+    from simlauncher.rl.bc_io import save_bc_export
+
+    return save_bc_export(path, model.encoder, model.head, model.task,
+                          {"bc_config": json_safe(dataclasses.asdict(cfg)), **meta, "steps": step})
+
+
+def _config_from_run(run_dir: Path) -> BCConfig:
+    """The BCConfig a run directory's config.json holds (as ``RunDir`` wrote it: tuples as lists)."""
+    import json
+
+    path = run_dir / "config.json"
+    if not path.is_file():
+        raise FileNotFoundError(f"{path}: not a BC run directory (no config.json)")
+    c = json.loads(path.read_text())["config"]
+    return BCConfig(**{**c, "augment": AugmentConfig(**c["augment"]), "head_hidden": tuple(c["head_hidden"])})
+
+
+def export_bc_checkpoint(run_dir: str | Path, step: int, out: str | Path) -> Path:
+    """Export the checkpoint of ``step`` in a BC run directory (an intermediate point of a longer run) the way
+    the run's own final export is written; the meta records where it came from (demo counts are not known here)."""
+    run_dir = Path(run_dir)
+    cfg = _config_from_run(run_dir)
+    ckpt = run_dir / "checkpoints" / f"ckpt_{step:09d}.rec"
+    if not ckpt.is_file():
+        have = sorted(p.name for p in (run_dir / "checkpoints").glob("ckpt_*.rec"))
+        raise FileNotFoundError(f"{ckpt}: no checkpoint at step {step}; the run has {have or 'none'}")
+    model = VisuomotorBC(get_task(cfg.task), cfg)
+    opt = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
+    _restore(ckpt, model, opt)
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    return _export(out, model, cfg, step, exported_from=str(run_dir))
 
 
 def json_safe(d):

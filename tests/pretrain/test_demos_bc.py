@@ -2,15 +2,17 @@ import shutil
 
 import numpy as np
 import pytest
+import torch
 
 import toy_env
 from msgs_py.bag_io import read_episode_bag
 from msgs_py.errors import BagError
 from simlauncher.masking import apply_mask
 from simlauncher.nn.augment import AugmentConfig
-from simlauncher.pretrain.bc import BCActor, BCConfig, load_bc_policy, load_demo_dataset, train_bc
+from simlauncher.pretrain.bc import BCActor, BCConfig, export_bc_checkpoint, load_bc_policy, load_demo_dataset, train_bc
 from simlauncher.pretrain.collect import CollectConfig, RenderConfig, collect_demos, render_demos, render_episode
 from simlauncher.pretrain.episodes import SimEpisode, run_episode
+from simlauncher.rl.bc_io import load_bc_export
 from simlauncher.task_spec import get_task
 
 TOY = dict(env_factory="toy_env:make")
@@ -72,6 +74,14 @@ def test_bc_overfits_a_handful_of_demos_and_exports(demos, tmp_path):
     obs, _ = env.reset(seed=0)
     action = BCActor(tmp_path / "bc", "pick_place").act(obs)
     assert action.shape == (4,) and action[3] in (-1.0, 0.0, 1.0)
+    # an intermediate checkpoint exports like the run's own export; the final one gives the same policy
+    x = torch.rand(3, policy.head.state_dim)
+    final = load_bc_export(export_bc_checkpoint(tmp_path / "bc", 250, tmp_path / "ck250.rec"), get_task("pick_place"))[1]
+    torch.testing.assert_close(final.act_tensor(x), policy.act_tensor(x), rtol=0, atol=0)
+    mid = load_bc_export(export_bc_checkpoint(tmp_path / "bc", 125, tmp_path / "ck125.rec"), get_task("pick_place"))[1]
+    assert not torch.equal(mid.act_tensor(x), policy.act_tensor(x))
+    with pytest.raises(FileNotFoundError, match="no checkpoint at step 99"):
+        export_bc_checkpoint(tmp_path / "bc", 99, tmp_path / "ck99.rec")
 
 
 def test_bad_bags_give_one_clear_error(demos, tmp_path):
