@@ -124,7 +124,21 @@ def _results(arrivals, lat, stamps, resets, diag, ups) -> dict:
     res["actor_timings"] = {k: v for k, v in actor.items()
                             if ("_ms_" in k and not k.startswith("weight_sync")) or k.startswith("command_")}
     res["learner_timings"] = {k: v for k, v in learner.items() if "_ms" in k}
+    res["outliers"] = _outliers(err, lat, resets)
     return res
+
+
+def _outliers(err, lat, resets, limit_ms: float = 5.0) -> list[dict]:
+    """Each command interval whose period error exceeds the goal (5 ms): where it sits in its episode (the
+    step index of the command that ends it) and that command's observation → command latency — to tell
+    first-step or episode-end costs from jitter anywhere in an episode."""
+    since = np.cumsum(np.r_[0, np.ones(len(resets) - 1, int)]) if len(resets) else np.zeros(0, int)
+    last = 0
+    for i, r in enumerate(resets):
+        last = i if r else last
+        since[i] = i - last
+    return [{"interval": int(i), "error_ms": round(float(err[i]), 2), "episode_step": int(since[i + 1]),
+             "latency_ms": round(float(lat[i + 1]), 2)} for i in np.flatnonzero(err > limit_ms)]
 
 
 def _timed(fn, n: int) -> dict:
