@@ -207,6 +207,8 @@ def main(argv: list[str]) -> int:
     p.add_argument("--command-delay-ms", type=float, default=0.0,
                    help="actor command_delay_ms: publish each command this long after its observation's stamp (0: at once)")
     p.add_argument("--learner-nice", type=int, default=10, help="learner nice (niceness added to its threads)")
+    p.add_argument("--no-record", action="store_true",
+                   help="actor record:=false (no episode bags): isolates what bag writing costs the control loop")
     a = p.parse_args(argv)
     os.environ.setdefault("MUJOCO_GL", "egl")
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
@@ -240,7 +242,8 @@ def main(argv: list[str]) -> int:
                                                    nice=a.learner_nice),
                     log_path=root / "learner.log"),
         NodeProcess("simlauncher-actor", _params(task=task.name, bc_policy=bc, control="wallclock", run_dir=root / "actor",
-                                                 command_delay_ms=float(a.command_delay_ms), realtime_priority=a.realtime),
+                                                 command_delay_ms=float(a.command_delay_ms), realtime_priority=a.realtime,
+                                                 record=not a.no_record),
                     log_path=root / "actor.log"),
     ]
     rclpy.init()
@@ -262,7 +265,7 @@ def main(argv: list[str]) -> int:
     res["sim"] = sim_diag(diag)
     res.update(seconds=a.seconds, image_size=a.image_size, command_delay_ms=a.command_delay_ms,
                learner_nice=a.learner_nice, sim_publish_offset_s=a.sim_publish_offset, realtime=a.realtime,
-               realtime_tracker=a.realtime_tracker, logs=str(root))
+               realtime_tracker=a.realtime_tracker, record=not a.no_record, logs=str(root))
     print(json.dumps(res, indent=1))
     if a.json:
         Path(a.json).write_text(json.dumps(res, indent=1))
