@@ -11,7 +11,7 @@ import json
 import os
 import shutil
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, fields, replace
 from pathlib import Path
 from typing import Callable
 
@@ -307,8 +307,6 @@ class _Run:
 
 
 def _with_beta(agent_cfg: AgentConfig, anneal_steps: int) -> AgentConfig:
-    from dataclasses import replace
-
     return replace(agent_cfg, beta=BetaConfig(beta0=agent_cfg.beta.beta0, anneal_steps=anneal_steps,
                                               kind=agent_cfg.beta.kind))
 
@@ -321,6 +319,22 @@ def _write_json_atomic(path: Path, obj: dict) -> None:
     tmp = path.with_suffix(".json.tmp")
     tmp.write_text(json.dumps(obj))
     os.replace(tmp, path)
+
+
+def load_checkpointed_run(out: str | Path) -> "_Run":
+    """The run in ``out`` as its latest checkpoint left it (config, agent, buffers), for analysis scripts."""
+    out = Path(out)
+    latest = out / "latest.json"
+    if not latest.is_file():
+        raise FileNotFoundError(f"{out}: no latest.json — not a training run directory, or no checkpoint yet")
+    ck = out / json.loads(latest.read_text())["checkpoint"]
+    saved = load_npz(ck / "loop.npz")[1]["config"]
+    names = {f.name for f in fields(TrainConfig)}
+    cfg = TrainConfig(**{k: tuple(v) if isinstance(v, list) else v for k, v in saved.items() if k in names})
+    run = _Run(replace(cfg, out_dir=str(out), resume=True), None)
+    if not run.resume():
+        raise FileNotFoundError(f"{out}: the checkpoint named in latest.json could not be loaded")
+    return run
 
 
 def run_training(cfg: TrainConfig, env_factory: Callable[[int], object] | None = None) -> TrainResults:

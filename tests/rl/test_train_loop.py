@@ -13,7 +13,7 @@ from simlauncher.nn.encoder import EncoderConfig, ImageEncoder
 from simlauncher.nn.heads import BCHead
 from simlauncher.rl.bc_io import load_bc_export, save_bc_export
 from simlauncher.rl.train_log import EpisodeLog
-from simlauncher.rl.train_loop import MissingInput, TrainConfig, run_training
+from simlauncher.rl.train_loop import MissingInput, TrainConfig, load_checkpointed_run, run_training
 from simlauncher.rl import train_cli
 from simlauncher.task_spec import get_task
 
@@ -64,6 +64,10 @@ def test_simlauncher_trains_checkpoints_and_resumes(inputs, tmp_path):
     assert r2.env_steps == 45 and r2.updates == r1.updates + 15 and r2.buffer_sizes["online"] == 45
     assert r2.episodes == 3
     assert r2.wall_s > r1.wall_s  # wall time adds up over the resume
+    loaded = load_checkpointed_run(tmp_path / "run")  # what analysis scripts (docs/results/probes) read
+    assert loaded.env_step == 45 and len(loaded.buffers["online"]) == 45 and loaded.cfg.steps == 45
+    with pytest.raises(FileNotFoundError, match="latest.json"):
+        load_checkpointed_run(tmp_path / "nothing_here")
 
 
 def test_missing_inputs_fail_clearly(inputs, tmp_path, capsys):

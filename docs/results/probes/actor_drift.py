@@ -9,32 +9,17 @@ Used for the dex_grasp actor probes (docs/rl.md "Fourth round").
 """
 from __future__ import annotations
 
-import dataclasses
-import json
 import sys
 from pathlib import Path
 
 import numpy as np
 import torch
 
-from simlauncher.rl.arrays import load_npz
-from simlauncher.rl.train_loop import TrainConfig, _Run
-
-
-def load_run(out: Path) -> _Run:
-    """The run of ``out`` as its latest checkpoint left it."""
-    ck = out / json.loads((out / "latest.json").read_text())["checkpoint"]
-    saved = load_npz(ck / "loop.npz")[1]["config"]
-    names = {f.name for f in dataclasses.fields(TrainConfig)}
-    cfg = TrainConfig(**{k: tuple(v) if isinstance(v, list) else v for k, v in saved.items() if k in names})
-    run = _Run(cfg, None)
-    if not run.resume():
-        raise SystemExit(f"{out}: no checkpoint to load")
-    return run
+from simlauncher.rl.train_loop import load_checkpointed_run
 
 
 @torch.no_grad()
-def report(run: _Run, samples: int = 512) -> None:
+def report(run, samples: int = 512) -> None:
     agent = run.agent
     for name in ("online", "sim", "real"):
         buf = run.buffers.get(name)
@@ -57,4 +42,4 @@ def report(run: _Run, samples: int = 512) -> None:
 if __name__ == "__main__":
     if len(sys.argv) != 2:
         raise SystemExit(__doc__)
-    report(load_run(Path(sys.argv[1])))
+    report(load_checkpointed_run(Path(sys.argv[1])))
