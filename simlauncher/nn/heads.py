@@ -60,6 +60,15 @@ class TanhGaussianActor(nn.Module):
         log_prob = log_prob - (2 * (math.log(2) - pre - nn.functional.softplus(-2 * pre))).sum(-1)
         return action, log_prob
 
+    def log_prob(self, state: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
+        """log π(a|s) [B] of given actions in [-1, 1] (clipped to ±(1 − 1e-4) so atanh stays finite)."""
+        mean, log_std = self.net(state).chunk(2, dim=-1)
+        log_std = log_std.clamp(LOG_STD_MIN, LOG_STD_MAX)
+        a = action.clamp(-1 + 1e-4, 1 - 1e-4)
+        pre = torch.atanh(a)
+        z = (pre - mean) / log_std.exp()
+        return (-0.5 * z.pow(2) - log_std - 0.5 * math.log(2 * math.pi) - torch.log1p(-a.pow(2))).sum(-1)
+
 
 class CriticEnsemble(nn.Module):
     """E critics Q_e(s, a) → [E, B], one batched forward."""

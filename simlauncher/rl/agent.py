@@ -17,7 +17,7 @@ from simlauncher.nn.heads import (BCPolicy, CriticEnsemble, GripperCritic, TanhG
                                   gripper_value)
 from simlauncher.rl import targets
 from simlauncher.rl.arrays import load_module_arrays, load_optimizer_arrays, module_arrays, optimizer_arrays
-from simlauncher.rl.config import AgentConfig
+from simlauncher.rl.config import ACTOR_OBJECTIVES, AgentConfig
 from simlauncher.task_spec import TaskSpec
 
 BATCH_KEYS = ("state", "action", "reward", "terminated", "next_state")
@@ -46,6 +46,8 @@ class Agent:
 
     def __init__(self, cfg: AgentConfig, task: TaskSpec, state_dim: int, bc_policy: BCPolicy | None = None,
                  seed: int = 0):
+        if cfg.actor_objective not in ACTOR_OBJECTIVES:
+            raise ValueError(f"actor_objective must be one of {ACTOR_OBJECTIVES}, got {cfg.actor_objective!r}")
         if cfg.bootstrap_proposal and cfg.rl_enabled and bc_policy is None:
             raise ValueError("bootstrap_proposal needs a BC policy: pass bc_policy=... or use a method without proposals")
         self.cfg, self.task, self.state_dim, self.bc = cfg, task, state_dim, bc_policy
@@ -154,6 +156,8 @@ class Agent:
         return targets.mc_lower_bound(y, tb["mc_return"])
 
     def _actor_step(self, tb: dict[str, torch.Tensor]) -> dict[str, float]:
+        if self.cfg.actor_objective == "crr":
+            return self._crr_actor_step(tb)
         a, logp = self.actor(tb["state"])
         # RLPD: the actor maximises the mean over the whole ensemble (the min-subset is for targets only).
         # Critic weights are frozen here so backward skips their weight gradients (~1/3 of the step's FLOPs).
@@ -179,6 +183,22 @@ class Agent:
         alpha_loss.backward()
         self.alpha_opt.step()
         return {"actor_loss": actor_loss.item(), "alpha": self.alpha.item(), "entropy": -logp.mean().item(), **extra}
+
+    def _crr_actor_step(self, tb: dict[str, torch.Tensor]) -> dict[str, float]:
+        """CRR-binary (see ``AgentConfig.actor_objective``): clone the stored continuous actions that the critic
+        ensemble's mean scores above one sample of the actor's own. No temperature: the loss has no entropy term."""
+        s, a_data = tb["state"], tb["action"][:, : self.ac]
+        with torch.no_grad():
+            a_pi, _ = self.actor(s)
+            q = self.critic(torch.cat([s, s]), torch.cat([a_data, a_pi])).mean(0)
+            q_data, q_pi = q.chunk(2)
+            keep = (q_data > q_pi).to(s.dtype)
+        logp = self.actor.log_prob(s, a_data)
+        actor_loss = -(keep * logp).sum() / keep.sum().clamp_min(1.0)
+        self.actor_opt.zero_grad(set_to_none=True)
+        actor_loss.backward()
+        self.actor_opt.step()
+        return {"actor_loss": actor_loss.item(), "crr_kept": keep.mean().item(), "alpha": self.alpha.item()}
 
     def _bc_anchor(self, state: torch.Tensor) -> tuple[torch.Tensor, dict[str, float]]:
         """Mean squared distance of the actor's mean action to the BC policy's (``actor_bc_weight``), over

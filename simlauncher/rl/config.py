@@ -99,6 +99,12 @@ class AgentConfig:
     """Apply the BC anchor only on states where the critic ensemble's min scores a_bc at least as high as the
     actor's mean action (Q-filter, Nair et al. 2018): the actor may leave the BC policy only where it looks
     better."""
+    actor_objective: str = "sac"
+    """'sac': the actor maximises Q − α log π through the critic (RLPD/SAC). 'crr': advantage-filtered behaviour
+    cloning of the batch's stored actions, CRR-binary (Wang et al. 2020): maximise log π(a|s) where
+    Q(s, a) > Q(s, a_π) (ensemble mean, one sample a_π ~ π), so the actor only moves towards actions that
+    were taken (demos, real rollouts, R) and scored better than its own — it never follows the critic's
+    extrapolation off the data, the mechanism that broke the 'sac' actor in docs/rl.md "Fourth round"."""
     mc_lower_bound: bool = True
     """Lower-bound TD targets by the row's Monte-Carlo return-to-go where its episode terminated (demo bags,
     ended online episodes): y = max(r + γ v(s'), G). See targets.mc_lower_bound."""
@@ -111,6 +117,9 @@ class AgentConfig:
     frozen BC-initialised actor, chosen against the BC action by the critic, rose above BC."""
     offline_updates: int = 1000
     """Warm start: agent updates on the demo buffers only (the method's mix without R) before acting (0: off)."""
+
+
+ACTOR_OBJECTIVES = ("sac", "crr")
 
 
 @dataclass(frozen=True)

@@ -123,3 +123,31 @@ def test_gripper_critic_learns_terminal_values():
     q = agent.grip(torch.as_tensor(s[:1])).mean(0)[0].detach()
     assert q.numpy() == pytest.approx([0.9, 0.0, -0.1], abs=0.05)
     assert agent.act(s[0], deterministic=True)[-1] == -1.0
+
+
+def test_actor_log_prob_matches_the_sampled_log_prob():
+    from simlauncher.nn.heads import TanhGaussianActor
+
+    actor = TanhGaussianActor(6, 3, (16,), init_std=0.3)
+    s = torch.randn(32, 6)
+    a, logp = actor(s)
+    assert torch.allclose(actor.log_prob(s, a), logp, atol=2e-3)
+
+
+def test_crr_actor_clones_only_the_stored_actions_the_critic_prefers():
+    """Two stored actions per state, terminal rewards 1 (x = +0.6) and 0 (x = −0.6): once the critic has fitted
+    them, the CRR actor's mean moves to +0.6 — a plain BC actor on the same batch would sit at the average, 0."""
+    task = get_task("pick_place")
+    cfg, _ = method_config("rlpd", task, **SMALL, lr=3e-3, actor_lr=3e-3, actor_objective="crr")
+    agent = Agent(cfg, task, 4, seed=0)
+    s = np.repeat(np.eye(4, dtype=np.float32)[:1], 32, 0)
+    act = np.zeros((32, 4), np.float32)
+    act[:16, 0], act[16:, 0] = 0.6, -0.6
+    batch = dict(state=s, action=act, reward=np.r_[np.ones(16), np.zeros(16)].astype(np.float32),
+                 terminated=np.ones(32, bool), truncated=np.zeros(32, bool), next_state=s)
+    for _ in range(400):
+        m = agent.update([batch])
+    assert 0.0 < m["crr_kept"] <= 0.6  # only (some of) the rewarded half is cloned
+    assert agent.act(s[0], deterministic=True)[0] == pytest.approx(0.6, abs=0.1)
+    with pytest.raises(ValueError, match="actor_objective"):
+        Agent(method_config("rlpd", task, **SMALL, actor_objective="ppo")[0], task, 4)
