@@ -35,4 +35,4 @@ groups:
     seeds: [0, 1, 2]
   - name: ablations
     methods: [no_sim_demo, no_real_demo, no_action_proposal]
-    seeds: [0, 1]
+    seeds: [0, 1, 2]

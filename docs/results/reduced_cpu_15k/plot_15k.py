@@ -1,0 +1,36 @@
+"""Evaluation success vs env step for the 15 000-step round, every SimLauncher seed pooled (the suite's own
+PNGs draw its two groups apart).  .venv/bin/python docs/results/reduced_cpu_15k/plot_15k.py"""
+import csv
+from pathlib import Path
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+HERE = Path(__file__).parent
+RUNS = {"SimLauncher (3 seeds)": sorted(HERE.glob("*/pick_place/simlauncher/seed*/evals.csv")),
+        "IBRL (seed 0)": [HERE / "main/pick_place/ibrl/seed0/evals.csv"],
+        "RLPD (seed 0)": [HERE / "main/pick_place/rlpd/seed0/evals.csv"]}
+
+
+def curve(path):
+    rows = list(csv.DictReader(open(path)))
+    return np.array([float(r["env_step"]) for r in rows]), np.array([100 * float(r["success_rate"]) for r in rows])
+
+
+fig, ax = plt.subplots(figsize=(7, 4))
+for label, paths in RUNS.items():
+    curves = [curve(p) for p in paths]
+    x, ys = curves[0][0], np.stack([c[1] for c in curves])
+    ax.plot(x, ys.mean(0), marker="o", ms=3, label=label)
+    if len(ys) > 1:
+        ax.fill_between(x, ys.min(0), ys.max(0), alpha=0.2)
+ax.axhline(45, color="grey", ls="--", lw=1, label="BC alone (45 %)")
+ax.axhline(95, color="k", ls=":", lw=1, label="goal (95 %)")
+ax.set(xlabel="env steps (10 Hz: 1000 steps = 1.7 robot-minutes)", ylabel="evaluation success, 20 trials (%)",
+       title="pick_place, real profile, 15 000 env steps", ylim=(-3, 103))
+ax.legend(fontsize=8, loc="lower right")
+fig.tight_layout()
+fig.savefig(HERE / "evals_15k.png", dpi=120)
+print(HERE / "evals_15k.png")
