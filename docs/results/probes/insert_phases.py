@@ -1,6 +1,6 @@
 """Where a pick_insert policy fails: per-episode stage reached, grasp offset and slot error (issue #4 probe).
 
-    python docs/results/probes/insert_phases.py --policy runs/exp/pick_insert/bc_sim/bc_policy.rec --episodes 20
+    python docs/results/probes/insert_phases.py --policy runs/exp/pick_insert/bc_sim/bc_policy.rec --episodes 20 --image-size 64
     python docs/results/probes/insert_phases.py --expert --episodes 20
 
 Runs seeded episodes (the held-out evaluation scenes of simlauncher.rl.evaluation) of a BC export (masked
@@ -63,7 +63,7 @@ def main() -> None:
     p.add_argument("--expert", action="store_true", help="roll out the scripted expert instead")
     p.add_argument("--profile", default="twin")
     p.add_argument("--episodes", type=int, default=20)
-    p.add_argument("--image-size", type=int, default=128)
+    p.add_argument("--image-size", type=int, default=128, help="render size: the one the BC was trained on (its frames)")
     p.add_argument("--out", default="", help="JSON path (default: print the summary only)")
     a = p.parse_args()
     import torch
