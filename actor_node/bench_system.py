@@ -132,8 +132,7 @@ def _outliers(err, lat, resets, limit_ms: float = 5.0) -> list[dict]:
     """Each command interval whose period error exceeds the goal (5 ms): where it sits in its episode (the
     step index of the command that ends it) and that command's observation → command latency — to tell
     first-step or episode-end costs from jitter anywhere in an episode."""
-    since = np.cumsum(np.r_[0, np.ones(len(resets) - 1, int)]) if len(resets) else np.zeros(0, int)
-    last = 0
+    since, last = np.zeros(len(resets), int), 0  # commands since the latest episode start
     for i, r in enumerate(resets):
         last = i if r else last
         since[i] = i - last
