@@ -38,7 +38,8 @@ class EvalConfig:
     """'module:function' env factory; empty = sim_node.env.SimLauncherEnv."""
 
 
-def _actor(cfg: EvalConfig):
+def eval_actor(cfg: EvalConfig):
+    """``act(obs) -> action`` for ``cfg.policy``: a BC export fed masked images, or a state policy."""
     if cfg.kind == "bc":
         from simlauncher.pretrain.bc import BCActor
 
@@ -60,7 +61,7 @@ def evaluate(cfg: EvalConfig, out: str | Path | None = None, progress: bool = Tr
     import torch
 
     torch.set_num_threads(1)
-    act = _actor(cfg)
+    act = eval_actor(cfg)
     env = resolve_factory(cfg.env_factory)(cfg.task, profile=cfg.profile, image_size=cfg.image_size,
                                            render=cfg.kind == "bc", seed=cfg.seed)
     t0 = time.time()

@@ -71,17 +71,10 @@ def main() -> None:
     torch.set_num_threads(1)
     from sim_node.env import SimLauncherEnv
     from sim_node.expert import ScriptedExpert
-    from simlauncher.masking import apply_mask
+    from simlauncher.pretrain.evaluate import EvalConfig, eval_actor
     from simlauncher.rl.evaluation import eval_scene_seed
 
-    act = None
-    if not a.expert:
-        from simlauncher.pretrain.bc import BCActor
-        bc = BCActor(a.policy, "pick_insert")
-
-        def act(obs):
-            masked = {c: apply_mask(obs["images"][c], obs["masks"][c]) for c in obs["images"]}
-            return bc.act({"images": masked, "proprio": obs["proprio"]})
+    act = None if a.expert else eval_actor(EvalConfig(policy=a.policy, task="pick_insert"))
     env = SimLauncherEnv("pick_insert", profile=a.profile, image_size=a.image_size, render=not a.expert, seed=12345)
     expert = ScriptedExpert("pick_insert")
     eps = [run_episode(env, act, expert, eval_scene_seed(k, 12345)) for k in range(a.episodes)]
