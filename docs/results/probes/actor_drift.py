@@ -19,7 +19,9 @@ from simlauncher.rl.train_loop import load_checkpointed_run
 
 
 @torch.no_grad()
-def report(run, samples: int = 512) -> None:
+def buffer_samples(run, samples: int):
+    """Per non-empty buffer (R, D_sim, D_real): (name, buffer, row indices, states, actor mean action, BC action,
+    stored action), on up to ``samples`` rows drawn with a fixed seed. Shared with crr_filter.py."""
     agent = run.agent
     for name in ("online", "sim", "real"):
         buf = run.buffers.get(name)
@@ -29,7 +31,13 @@ def report(run, samples: int = 512) -> None:
         s = torch.as_tensor(buf.state[idx]).float()  # buffers store features as float16
         mu = torch.tanh(agent.actor.net(s).chunk(2, -1)[0])
         a_bc = run.bc.act_tensor(s)[:, : agent.ac]
-        a_data = torch.as_tensor(buf.action[idx])[:, : agent.ac]
+        yield name, buf, idx, s, mu, a_bc, torch.as_tensor(buf.action[idx])[:, : agent.ac]
+
+
+@torch.no_grad()
+def report(run, samples: int = 512) -> None:
+    agent = run.agent
+    for name, buf, _, s, mu, a_bc, a_data in buffer_samples(run, samples):
         q = {k: agent._reduce(agent.critic(s, a)).mean().item() for k, a in (("mu", mu), ("bc", a_bc), ("data", a_data))}
         win = (agent._reduce(agent.critic(s, mu)) > agent._reduce(agent.critic(s, a_bc))).float().mean().item()
         print(f"{name} ({len(buf)} rows)")

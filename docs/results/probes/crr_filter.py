@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from actor_drift import buffer_samples  # same folder (the script's directory is on sys.path)
 from simlauncher.rl.train_loop import load_checkpointed_run
 
 
@@ -22,17 +23,9 @@ from simlauncher.rl.train_loop import load_checkpointed_run
 def report(run, samples: int = 2048) -> None:
     agent = run.agent
     torch.manual_seed(0)
-    for name in ("online", "sim", "real"):
-        buf = run.buffers.get(name)
-        if buf is None or len(buf) == 0:
-            continue
-        idx = np.random.default_rng(0).choice(len(buf), min(len(buf), samples), replace=False)
-        s = torch.as_tensor(buf.state[idx]).float()
-        a = torch.as_tensor(buf.action[idx])[:, : agent.ac]
+    for name, buf, idx, s, mu, a_bc, a in buffer_samples(run, samples):
         a_pi, _ = agent.actor(s)
         adv = (agent.critic(s, a).mean(0) - agent.critic(s, a_pi).mean(0)).numpy()
-        mu = torch.tanh(agent.actor.net(s).chunk(2, -1)[0])
-        a_bc = run.bc.act_tensor(s)[:, : agent.ac]
         line = (f"{name} ({len(buf)} rows): kept {np.mean(adv > 0):.0%}, advantage p10/p50/p90 "
                 f"{np.percentile(adv, 10):+.4f} / {np.percentile(adv, 50):+.4f} / {np.percentile(adv, 90):+.4f}")
         mc = getattr(buf, "mc_return", None)
