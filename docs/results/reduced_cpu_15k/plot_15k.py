@@ -1,12 +1,13 @@
 """Evaluation success vs env step for the 15 000-step round, every SimLauncher seed pooled (the suite's own
 PNGs draw its two groups apart).  .venv/bin/python docs/results/reduced_cpu_15k/plot_15k.py"""
-import csv
 from pathlib import Path
 
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
+
+from simlauncher.rl.train_log import read_csv
 
 HERE = Path(__file__).parent
 RUNS = {"SimLauncher (3 seeds)": sorted(HERE.glob("*/pick_place/simlauncher/seed*/evals.csv")),
@@ -15,8 +16,8 @@ RUNS = {"SimLauncher (3 seeds)": sorted(HERE.glob("*/pick_place/simlauncher/seed
 
 
 def curve(path):
-    rows = list(csv.DictReader(open(path)))
-    return np.array([float(r["env_step"]) for r in rows]), np.array([100 * float(r["success_rate"]) for r in rows])
+    rows = read_csv(path)
+    return np.array([r["env_step"] for r in rows]), np.array([100 * r["success_rate"] for r in rows])
 
 
 fig, ax = plt.subplots(figsize=(7, 4))
