@@ -17,7 +17,7 @@ from simlauncher.nn.heads import (BCPolicy, CriticEnsemble, GripperCritic, TanhG
                                   gripper_value)
 from simlauncher.rl import targets
 from simlauncher.rl.arrays import load_module_arrays, load_optimizer_arrays, module_arrays, optimizer_arrays
-from simlauncher.rl.config import ACTOR_OBJECTIVES, AgentConfig
+from simlauncher.rl.config import AgentConfig
 from simlauncher.task_spec import TaskSpec
 
 BATCH_KEYS = ("state", "action", "reward", "terminated", "next_state")
@@ -46,8 +46,6 @@ class Agent:
 
     def __init__(self, cfg: AgentConfig, task: TaskSpec, state_dim: int, bc_policy: BCPolicy | None = None,
                  seed: int = 0):
-        if cfg.actor_objective not in ACTOR_OBJECTIVES:
-            raise ValueError(f"actor_objective must be one of {ACTOR_OBJECTIVES}, got {cfg.actor_objective!r}")
         if cfg.bootstrap_proposal and cfg.rl_enabled and bc_policy is None:
             raise ValueError("bootstrap_proposal needs a BC policy: pass bc_policy=... or use a method without proposals")
         self.cfg, self.task, self.state_dim, self.bc = cfg, task, state_dim, bc_policy

@@ -18,6 +18,10 @@ class BetaConfig:
     """For 'exponential': β reaches beta0·beta_growth at anneal_steps, then jumps to ∞."""
 
 
+ACTOR_OBJECTIVES = ("sac", "crr")
+"""Values of ``AgentConfig.actor_objective``."""
+
+
 @dataclass(frozen=True)
 class AgentConfig:
     """SAC/RLPD agent with gripper critic and IBRL proposals (paper §III + appendix, RLPD, HIL-SERL)."""
@@ -118,8 +122,9 @@ class AgentConfig:
     offline_updates: int = 1000
     """Warm start: agent updates on the demo buffers only (the method's mix without R) before acting (0: off)."""
 
-
-ACTOR_OBJECTIVES = ("sac", "crr")
+    def __post_init__(self) -> None:
+        if self.actor_objective not in ACTOR_OBJECTIVES:
+            raise ValueError(f"actor_objective must be one of {ACTOR_OBJECTIVES}, got {self.actor_objective!r}")
 
 
 @dataclass(frozen=True)
