@@ -281,10 +281,9 @@ class _Run:
         return ck
 
     def resume(self) -> bool:
-        latest = self.out / "latest.json"
-        if not (self.cfg.resume and latest.is_file()):
+        ck = latest_checkpoint(self.out)
+        if not (self.cfg.resume and ck is not None):
             return False
-        ck = self.out / json.loads(latest.read_text())["checkpoint"]
         _, loop = load_npz(ck / "loop.npz")
         saved = loop["config"]
         if (saved["task"], saved["method"]) != (self.cfg.task, self.cfg.method):
@@ -321,13 +320,18 @@ def _write_json_atomic(path: Path, obj: dict) -> None:
     os.replace(tmp, path)
 
 
+def latest_checkpoint(out: Path) -> Path | None:
+    """The checkpoint directory ``out/latest.json`` names (its commit point), or None when there is none."""
+    latest = out / "latest.json"
+    return out / json.loads(latest.read_text())["checkpoint"] if latest.is_file() else None
+
+
 def load_checkpointed_run(out: str | Path) -> "_Run":
     """The run in ``out`` as its latest checkpoint left it (config, agent, buffers), for analysis scripts."""
     out = Path(out)
-    latest = out / "latest.json"
-    if not latest.is_file():
+    ck = latest_checkpoint(out)
+    if ck is None:
         raise FileNotFoundError(f"{out}: no latest.json — not a training run directory, or no checkpoint yet")
-    ck = out / json.loads(latest.read_text())["checkpoint"]
     saved = load_npz(ck / "loop.npz")[1]["config"]
     names = {f.name for f in fields(TrainConfig)}
     cfg = TrainConfig(**{k: tuple(v) if isinstance(v, list) else v for k, v in saved.items() if k in names})
