@@ -68,12 +68,19 @@ def test_learner_restart_loses_and_duplicates_nothing(robot, node_procs, stack_a
     actor = node_procs("simlauncher-actor", _actor_args(stack_artifacts, tmp_path, "actor"))
     learner.wait_for_log("learner ready", timeout=120)
     _wait(lambda: _learner_steps(tmp_path) >= 40, 240, "40 env steps at the learner")
+    # Kill only once a checkpoint exists, and after more steps arrived on top of it: the restart must then
+    # load the checkpoint *and* replay the journal. (Killing before the first checkpoint raced on fast CI
+    # machines: the new learner then rightly started fresh and there was no checkpoint to resume.)
+    checkpoint = tmp_path / "learner" / "checkpoint" / "learner.json"
+    _wait(checkpoint.exists, 120, "the learner's first checkpoint")
+    at_checkpoint = _learner_steps(tmp_path)
+    _wait(lambda: _learner_steps(tmp_path) >= at_checkpoint + 10, 240, "steps after the first checkpoint")
     learner.proc.send_signal(signal.SIGKILL)  # no checkpoint on the way out: the journal must cover it
     learner.proc.wait()
     time.sleep(3.0)  # the actor holds (pacing) and keeps unacked transitions
     assert actor.alive()
     learner2 = node_procs("simlauncher-learner", _learner_args(stack_artifacts, tmp_path))
-    learner2.wait_for_log("resumed from checkpoint", timeout=120)
+    assert "resumed from checkpoint" in learner2.wait_for_log("learner ready", timeout=120)
     before = _learner_steps(tmp_path)
     _wait(lambda: _learner_steps(tmp_path) >= before + 20, 240, "training to continue after the restart")
     sim.stop()  # no more observations: the actor stops producing and its outbox drains through acks
