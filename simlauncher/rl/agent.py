@@ -15,7 +15,7 @@ import torch.nn.functional as F
 
 from simlauncher.nn.heads import (BCPolicy, CriticEnsemble, GripperCritic, TanhGaussianActor, gripper_index,
                                   gripper_value)
-from simlauncher.rl import targets
+from simlauncher.rl import conservative, targets
 from simlauncher.rl.arrays import load_module_arrays, load_optimizer_arrays, module_arrays, optimizer_arrays
 from simlauncher.rl.config import AgentConfig
 from simlauncher.task_spec import TaskSpec
@@ -121,13 +121,32 @@ class Agent:
             v, bc_win = self.next_value(tb["next_state"], idx)
             y = self._bounded(targets.td_target(tb["reward"], tb["terminated"], self.cfg.gamma, v), tb)
         q = self.critic(tb["state"], tb["action"][:, : self.ac])
-        loss = F.mse_loss(q, y.unsqueeze(0).expand_as(q)) * self.cfg.num_critics
+        td_loss = F.mse_loss(q, y.unsqueeze(0).expand_as(q))
+        loss = td_loss * self.cfg.num_critics  # the sum of the critics' own losses: each learns at lr
+        extra: dict[str, float] = {}
+        if self.cfg.cql_weight > 0:
+            penalty = self._cql_penalty(tb, q)
+            loss = loss + self.cfg.cql_weight * penalty.sum()
+            extra["cql_penalty"] = penalty.mean().item()
         self.critic_opt.zero_grad(set_to_none=True)
         loss.backward()
         self.critic_opt.step()
         _polyak(self.critic_target, self.critic, self.cfg.tau)
-        return {"critic_loss": loss.item() / self.cfg.num_critics, "q_mean": q.mean().item(),
-                "target_mean": y.mean().item(), "bc_target_frac": bc_win.float().mean().item()}
+        return {"critic_loss": td_loss.item(), "q_mean": q.mean().item(),
+                "target_mean": y.mean().item(), "bc_target_frac": bc_win.float().mean().item(), **extra}
+
+    def _cql_penalty(self, tb: dict[str, torch.Tensor], q_data: torch.Tensor) -> torch.Tensor:
+        """Per-critic CQL(H) penalty of the batch (``cql_weight``): N uniform and N policy actions per state,
+        one critic forward over all of them. [E]."""
+        s, n = tb["state"], self.cfg.cql_samples
+        s_rep = s.repeat_interleave(n, dim=0)  # row b·N + i
+        a_rand = torch.rand(s_rep.shape[0], self.ac, generator=self.gen) * 2 - 1
+        with torch.no_grad():  # the penalty trains the critics only (CQL: policy samples are constants)
+            a_pi, log_pi = self.actor(s_rep)
+        q_ood = self.critic(torch.cat([s_rep, s_rep]), torch.cat([a_rand, a_pi]))  # [E, 2·B·N]
+        q_rand, q_pi = (q.reshape(q.shape[0], -1, n) for q in q_ood.chunk(2, dim=1))
+        mc = tb.get("mc_return") if self.cfg.cql_calibrated else None
+        return conservative.continuous_penalty(q_data, q_rand, q_pi, log_pi.reshape(-1, n), self.ac, mc)
 
     def _gripper_step(self, tb: dict[str, torch.Tensor]) -> dict[str, float]:
         a_idx = gripper_index(tb["action"][:, self.ac])
@@ -140,12 +159,19 @@ class Agent:
             y = self._bounded(targets.td_target(reward, tb["terminated"], self.cfg.gamma, v), tb)
         q_all = self.grip(tb["state"])  # [E, B, 3]
         q = q_all.gather(2, a_idx.view(1, -1, 1).expand(q_all.shape[0], -1, 1)).squeeze(-1)
-        loss = F.mse_loss(q, y.unsqueeze(0).expand_as(q)) * q.shape[0]
+        td_loss = F.mse_loss(q, y.unsqueeze(0).expand_as(q))
+        loss = td_loss * q.shape[0]
+        extra: dict[str, float] = {}
+        if self.cfg.cql_weight > 0:
+            mc = tb.get("mc_return") if self.cfg.cql_calibrated else None
+            penalty = conservative.discrete_penalty(q_all, a_idx, mc)
+            loss = loss + self.cfg.cql_weight * penalty.sum()
+            extra["grip_cql_penalty"] = penalty.mean().item()
         self.grip_opt.zero_grad(set_to_none=True)
         loss.backward()
         self.grip_opt.step()
         _polyak(self.grip_target, self.grip, self.cfg.tau)
-        return {"grip_loss": loss.item() / q.shape[0], "grip_q_mean": q.mean().item()}
+        return {"grip_loss": td_loss.item(), "grip_q_mean": q.mean().item(), **extra}
 
     def _bounded(self, y: torch.Tensor, tb: dict[str, torch.Tensor]) -> torch.Tensor:
         """max(y, G_MC) where the row's episode return-to-go is known (``mc_lower_bound``), else y."""

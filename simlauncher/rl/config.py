@@ -112,6 +112,18 @@ class AgentConfig:
     mc_lower_bound: bool = True
     """Lower-bound TD targets by the row's Monte-Carlo return-to-go where its episode terminated (demo bags,
     ended online episodes): y = max(r + γ v(s'), G). See targets.mc_lower_bound."""
+    cql_weight: float = 0.0
+    """Weight of the conservative penalty in the critic losses (CQL(H), Kumar et al. 2020; see
+    simlauncher/rl/conservative.py): Q is pushed down on uniform and policy actions and up on the stored ones,
+    so the critics rank actions near the data instead of extrapolating flat. Applied to the continuous critics
+    and (discrete CQL) the gripper critic. 0: off (RLPD). The Q scale here is [0, 1] (sparse success reward),
+    against CQL's tens to hundreds, so useful weights are far below CQL's 5."""
+    cql_samples: int = 4
+    """Uniform and policy action samples per state (N each) in the CQL log-sum-exp (CQL: 10; 4 keeps the
+    extra critic forward at 8 × the batch on the 2-core CPU)."""
+    cql_calibrated: bool = True
+    """Cal-QL (Nakamoto et al. 2023): floor the policy samples' Q at the row's Monte-Carlo return where it is
+    known, so the penalty never pushes Q below what the behaviour achieved."""
     actor_update_after: int = 20_000
     """Critic-only updates before the actor (and temperature) start learning: the critics first evaluate the
     BC-initialised behaviour policy, then the actor improves on them (0: actor from the first update). Only
@@ -125,6 +137,8 @@ class AgentConfig:
     def __post_init__(self) -> None:
         if self.actor_objective not in ACTOR_OBJECTIVES:
             raise ValueError(f"actor_objective must be one of {ACTOR_OBJECTIVES}, got {self.actor_objective!r}")
+        if self.cql_weight < 0 or self.cql_samples < 1:
+            raise ValueError(f"cql_weight must be ≥ 0 and cql_samples ≥ 1, got {self.cql_weight} and {self.cql_samples}")
 
 
 @dataclass(frozen=True)
