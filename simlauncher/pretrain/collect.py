@@ -37,6 +37,11 @@ class CollectConfig:
     """Episodes to keep."""
     success_only: bool = True
     """Keep only successful episodes (failures are counted, not stored)."""
+    action_noise: float = 0.0
+    """Std of Gaussian noise added to the *executed* continuous action dims (clipped to [-1, 1]) while the
+    stored label stays the source's action (DART, Laskey et al. 2017): the demos then cover the states a BC
+    policy drifts into, each labelled with the correction. 0: plain demos. The gripper command is not
+    perturbed."""
     max_attempts_factor: float = 3.0
     """Give up after episodes × factor rollouts (a bad source must not loop forever)."""
     seed: int = 0
@@ -83,6 +88,23 @@ def _expert_policy(cfg: CollectConfig, env, rng):
     return lambda obs: expert.act(env)  # the expert reads privileged sim state from the env itself
 
 
+def _noise(cfg: CollectConfig, seed: int):
+    """DART perturbation of the executed action (``CollectConfig.action_noise``), seeded per episode; None: off."""
+    if cfg.action_noise <= 0:
+        return None
+    from simlauncher.task_spec import get_task
+
+    n_cont = get_task(cfg.task).continuous_dim
+    rng = np.random.default_rng([seed, 0xDA27])  # its own stream: the expert's rng draws stay as without noise
+
+    def perturb(action: np.ndarray) -> np.ndarray:
+        out = action.copy()
+        out[:n_cont] = np.clip(out[:n_cont] + rng.normal(0.0, cfg.action_noise, n_cont), -1.0, 1.0)
+        return out
+
+    return perturb
+
+
 def _collect_worker(args) -> tuple[list[str], int, int]:
     cfg, out_dir, indices, stop_after = args
     import torch
@@ -102,7 +124,10 @@ def _collect_worker(args) -> tuple[list[str], int, int]:
         seed = cfg.seed * 1_000_003 + int(k)
         rng = np.random.default_rng(seed)
         act = state_policy.act if state_policy is not None else _expert_policy(cfg, env, rng)
-        ep = run_episode(env, cfg.task, act, seed, {"source": cfg.source, "profile": cfg.profile})
+        meta = {"source": cfg.source, "profile": cfg.profile}
+        if cfg.action_noise > 0:
+            meta["action_noise"] = cfg.action_noise
+        ep = run_episode(env, cfg.task, act, seed, meta, perturb=_noise(cfg, seed))
         if cfg.success_only and not ep.success:
             failed += 1
             continue

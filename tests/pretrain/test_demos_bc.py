@@ -95,3 +95,20 @@ def test_bad_bags_give_one_clear_error(demos, tmp_path):
         load_demo_dataset([bad], get_task("pick_place"))
     with pytest.raises(FileNotFoundError):
         load_demo_dataset([tmp_path / "nothing_here"], get_task("pick_place"))
+
+
+def test_dart_collection_stores_the_expert_label_of_the_perturbed_trajectory(tmp_path):
+    noisy = CollectConfig(episodes=2, workers=1, success_only=False, action_noise=0.5,
+                          expert_factory="toy_env:make_expert", **TOY)
+    collect_demos(noisy, tmp_path / "dart")
+    collect_demos(CollectConfig(episodes=2, workers=1, success_only=False, expert_factory="toy_env:make_expert", **TOY),
+                  tmp_path / "plain")
+    env = toy_env.make("pick_place")
+    dart = SimEpisode.load(tmp_path / "dart" / "ep_000000", "pick_place")
+    plain = SimEpisode.load(tmp_path / "plain" / "ep_000000", "pick_place")
+    assert dart.meta["action_noise"] == 0.5
+    np.testing.assert_array_equal(dart.sim_states[0], plain.sim_states[0])  # same scene, then the noise leads off
+    assert not np.allclose(dart.sim_states[1:4, :3], plain.sim_states[1:4, :3])
+    for state, label in zip(dart.sim_states[:-1], dart.actions):
+        env.set_state(state)  # every stored action is the expert's at the state the noisy rollout reached
+        np.testing.assert_array_equal(label, toy_env.expert_action(env))
