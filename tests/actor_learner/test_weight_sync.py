@@ -180,17 +180,22 @@ def test_deadline_publisher_sends_on_the_stamp_grid_and_counts_late_commands():
     sent, deadlines = [], {}
     pub = DeadlinePublisher(lambda m: sent.append((m, time.time_ns())))
     try:
+        # Stamps 200 ms apart, each command due 100 ms after its stamp: room for this thread to be scheduled
+        # late (before the deadline) and for the publisher thread to wake late (before the next command
+        # supersedes the waiting one) on a loaded machine; 60/40 ms left each only 16-28 ms.
         t0 = time.time_ns()
-        for k in range(5):  # commands computed with 0/12/24 ms jitter, each due 40 ms after its stamp
-            stamp = t0 + k * 60_000_000
+        for k in range(5):  # commands computed with 0/12/24 ms jitter
+            stamp = t0 + k * 200_000_000
             while time.time_ns() < stamp + (k % 3) * 12_000_000:
                 time.sleep(0.001)
-            deadlines[k] = stamp + 40_000_000
+            deadlines[k] = stamp + 100_000_000
             pub.submit(k, deadlines[k], stamp)
-        time.sleep(0.06)
-        pub.submit("superseded", time.time_ns() + 50_000_000, 0)
+        deadline = time.monotonic() + 5.0
+        while len(sent) < 5 and time.monotonic() < deadline:  # the last one is out (not a fixed sleep)
+            time.sleep(0.001)
+        pub.submit("superseded", time.time_ns() + 200_000_000, 0)
         pub.submit("late", time.time_ns() - 1, 0)
-        time.sleep(0.08)
+        time.sleep(0.3)  # past the superseded command's deadline: it must never go out
     finally:
         pub.close()
     assert [m for m, _ in sent] == [0, 1, 2, 3, 4, "late"] and pub.late == 1 and pub.replaced == 1

@@ -62,7 +62,14 @@ def test_interface_commands_rejections_watchdog(franka):
     probe.send_raw(T.command, ["tcp_dx"], [0.5])
     probe.spin(1.2)
     assert np.linalg.norm(tcp(probe) - before) < 2e-3
-    for key in ("non_finite", "out_of_range", "stale", "bad_names"):
+    # the counts come with the 1 Hz diagnostics summary: wait for one after the last rejection (the 1.2 s
+    # above leaves a loaded machine only ~0.3 s of slack for it)
+    keys = ("non_finite", "out_of_range", "stale", "bad_names")
+    try:
+        probe.wait(lambda: all(probe.diag_value(DIAG, f"rejected/{k}") >= 1 for k in keys), 10, "rejection counts")
+    except TimeoutError:
+        pass  # the asserts below name the missing count
+    for key in keys:
         assert probe.diag_value(DIAG, f"rejected/{key}") >= 1, (key, [kv.key for kv in probe.diags[DIAG][-1].values])
     assert any("holding" in m for m in probe.diag_messages(DIAG))  # watchdog fired after the last command
     assert status(probe)["episode_step"] == 8

@@ -52,8 +52,8 @@ def test_delta_commands_frozen_joints_and_torque_off(node_procs, rclpy_context, 
     bad = action.copy()
     bad[3] = np.nan
     probe.send_raw(T.command, TASK.action_names, bad)
-    probe.spin(1.2)
-    assert probe.diag_value(DIAG, "rejected/non_finite") >= 1
+    # counted in the 1 Hz diagnostics summary: wait for it (a fixed 1.2 s left ~0.3 s of slack)
+    probe.wait(lambda: probe.diag_value(DIAG, "rejected/non_finite") >= 1, 10, "the NaN command's rejection count")
     # a motor that stops answering is reported by id and joint name
     bus.motors[3].missing = True
     probe.wait(lambda: any("[3]" in m and "leap_joint3" in m for m in probe.diag_messages(DIAG)), 5, "missing-motor diagnostic")

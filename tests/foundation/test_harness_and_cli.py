@@ -59,8 +59,13 @@ def test_graph_cli_lists_topics_and_rates(node_procs):
     node_procs("simlauncher.testing.demo_nodes", ["ticker"]).wait_for_log("ticker node up", timeout=20)
     pub = node_procs("simlauncher.testing.demo_nodes", ["records", "--ros-args", "-p", "weights_mb:=0.1"])
     pub.wait_for_log("records node up", timeout=20)
-    proc = subprocess.run([sys.executable, "-m", "simlauncher.cli", "graph", "--duration", "0.5"], capture_output=True, text=True, timeout=60)
-    assert proc.returncode == 0, proc.stderr
+    expected = ("/simlauncher/policy_weights  [std_msgs/msg/UInt8MultiArray]", "pub: /demo_records", "/rosout")
+    # The CLI gives discovery a fixed 1 s (graph_cli.collect), which a loaded machine can overrun: a few tries.
+    for _ in range(3):
+        proc = subprocess.run([sys.executable, "-m", "simlauncher.cli", "graph", "--duration", "0.5"], capture_output=True, text=True, timeout=60)
+        assert proc.returncode == 0, proc.stderr
+        if all(e in proc.stdout for e in expected):
+            break
     assert "/simlauncher/policy_weights  [std_msgs/msg/UInt8MultiArray]" in proc.stdout
     assert "pub: /demo_records" in proc.stdout and "/rosout" in proc.stdout
 

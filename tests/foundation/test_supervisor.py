@@ -1,7 +1,6 @@
 import signal
 import subprocess
 import sys
-import threading
 import time
 from pathlib import Path
 
@@ -56,7 +55,25 @@ def test_crash_reported_and_rest_shut_down_cleanly(tmp_path):
         {"name": "steady", "module": PLAIN, "args": ["plain"]},
         {"name": "crasher", "module": PLAIN, "args": ["plain", "--crash-after", "0.5", "--exit-code", "3"]},
     ]))
-    sup, out, lines, reports = run(stack)
+    # The crasher's clock starts only once `steady` is up (its SIGINT handler installed): on a timer from
+    # its own start it raced steady's start-up, and a SIGINT before the handler is no clean shutdown.
+    up = tmp_path / "steady_up"
+    crasher = stack.nodes[1]
+    wait_then_run = (f"import os, sys, time\nt = time.monotonic() + 60\n"
+                     f"while not os.path.exists({str(up)!r}):\n"
+                     f"    if time.monotonic() > t: sys.exit('steady never came up')\n"
+                     f"    time.sleep(0.02)\n"
+                     f"from {PLAIN} import main\nsys.exit(main(sys.argv[1:]))")
+    crasher.__dict__["argv"] = (sys.executable, "-c", wait_then_run, *crasher.argv[3:])  # frozen dataclass: test-only override
+    lines, reports = [], []
+
+    def emit(name, line):
+        lines.append((name, line))
+        if (name, line) == ("steady", "plain node up"):
+            up.touch()
+
+    sup = Supervisor(stack, emit=emit, report=reports.append)
+    out = sup.run()
     assert out.exit_code == 1 and out.failed == "crasher" and out.node_code == 3
     assert any("crashing with code 3" in l for l in out.tail)
     assert any("'crasher' died with exit code 3" in r for r in reports)
@@ -79,8 +96,13 @@ def test_stop_request_escalates_for_stubborn_node(tmp_path):
     stack = load_stack(write_stack(tmp_path, [{"name": "stubborn", "module": "x.y"}], grace=0.5))
     stack.nodes[0].__dict__["argv"] = (sys.executable, *stubborn)  # frozen dataclass: test-only override
     lines, reports = [], []
-    sup = Supervisor(stack, emit=lambda n, l: lines.append(l), report=reports.append)
-    threading.Timer(1.0, sup.request_stop).start()
+
+    def emit(name, line):
+        lines.append(line)
+        if line == "up":  # SIGINT is ignored from here on (a fixed delay raced the interpreter's start-up)
+            sup.request_stop()
+
+    sup = Supervisor(stack, emit=emit, report=reports.append)
     out = sup.run()
     assert out.exit_code == 0 and any("SIGTERM" in r for r in reports)
     assert sup.procs[0].poll() == -signal.SIGTERM

@@ -65,8 +65,9 @@ class Probe:
         self.img_pub = self.node.create_publisher(Image, t.image_raw(camera), qos.OBSERVATION)
         self.gt_pub = self.node.create_publisher(Image, t.segmentation_gt(camera), qos.OBSERVATION)
         self.masks, self.masked, self.diags = {}, {}, []
-        self.node.create_subscription(Image, t.mask(camera), lambda m: self._got(self.masks, m), qos.OBSERVATION)
-        self.node.create_subscription(Image, t.image_masked(camera), lambda m: self._got(self.masked, m), qos.OBSERVATION)
+        self.outputs = [
+            self.node.create_subscription(Image, t.mask(camera), lambda m: self._got(self.masks, m), qos.OBSERVATION),
+            self.node.create_subscription(Image, t.image_masked(camera), lambda m: self._got(self.masked, m), qos.OBSERVATION)]
         self.node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS_TOPIC, lambda m: self.diags.extend(m.status), qos.STATUS)
         self.reinit = self.node.create_client(Trigger, t.reinit_masks_service)
         self.Trigger = Trigger
@@ -89,7 +90,11 @@ class Probe:
         ok = self.spin_until(lambda: self.img_pub.get_subscription_count() > 0 and (not gt or self.gt_pub.get_subscription_count() > 0)
                              and self.reinit.service_is_ready(), 20.0)
         assert ok, "mask tracker node did not come up"
-        self.spin_until(lambda: False, 0.3)  # let the node's publishers match ours too
+        # Outputs are volatile: one published before the node's publisher matched our subscription is lost.
+        # Wait for our side of that match, then a little for the node's side of it.
+        ok = self.spin_until(lambda: all(s.get_publisher_count() > 0 for s in self.outputs), 20.0)
+        assert ok, "the mask tracker node's mask/image_masked publishers did not match"
+        self.spin_until(lambda: False, 0.3)
 
     def publish(self, image, stamp_ns, encoding=None, gt=None):
         from msgs_py.image_codec import image_to_msg

@@ -130,6 +130,25 @@ def _spin_until(node, pred, timeout, what):
     raise AssertionError(f"timed out after {timeout} s waiting for {what}")
 
 
+def _settled_learner_stats(node, learners, timeout):
+    """The learner's stats once no more transitions come in: two consecutive stats messages (1 Hz), both
+    received after this call, with the same env_steps."""
+    import rclpy
+
+    deadline = time.monotonic() + timeout
+    last, steps = learners.get("learner"), None
+    while time.monotonic() < deadline:
+        rclpy.spin_once(node, timeout_sec=0.1)
+        current = learners.get("learner")
+        if current is last:  # no new stats message (each one replaces the dict, see _diag_listener)
+            continue
+        last = current
+        if int(current["env_steps"]) == steps:
+            return current
+        steps = int(current["env_steps"])
+    raise AssertionError(f"timed out after {timeout} s waiting for the learner's env_steps to settle")
+
+
 def test_actor_restart_keeps_buffers_and_malformed_records_are_counted(robot, node_procs, stack_artifacts,
                                                                         tmp_path, rclpy_context):
     import rclpy
@@ -163,15 +182,27 @@ def test_actor_restart_keeps_buffers_and_malformed_records_are_counted(robot, no
         return sum(int(v) for k, v in stats.items() if k.startswith(f"rejected_{source}"))
 
     _spin_until(node, lambda: rejected(learners.get("learner", {}), "transitions") >= 3, 30, "learner rejections")
+    _spin_until(node, lambda: any(k.startswith("actor/") for k in actors), 30, "the actor's diagnostics")
     actor_name = next(k for k in actors if k.startswith("actor/"))
-    _spin_until(node, lambda: rejected(actors.get(actor_name, {}), "weights") >= 1, 30, "actor rejections")
+    # The actor keeps only the newest weights record (KEEP_LAST 1, newest-wins loader): a learner record
+    # arriving right behind a malformed one can supersede it before it is decoded. Offer it until counted.
+    deadline, offered = time.monotonic() + 30, time.monotonic()
+    while rejected(actors.get(actor_name, {}), "weights") < 1:
+        assert time.monotonic() < deadline, "timed out after 30 s waiting for actor rejections"
+        if time.monotonic() - offered > 1.5:  # diagnostics are 1 Hz
+            bad_w.publish(garbage)
+            offered = time.monotonic()
+        rclpy.spin_once(node, timeout_sec=0.1)
     assert learner.alive() and actor.alive()
     node.destroy_publisher(bad_w)
 
     actor.proc.send_signal(signal.SIGKILL)
     actor.proc.wait()
-    steps_before = learner_stat("env_steps")
-    version = learner_stat("weights_version")
+    # Snapshot the learner once the killed actor's last transitions are in: the stats seen so far may be up
+    # to a second old, and the steps taken since would otherwise pass for the new actor's below.
+    settled = _settled_learner_stats(node, learners, 60)
+    steps_before = int(settled["env_steps"])
+    version = int(settled["weights_version"])
     actor2 = node_procs("simlauncher-actor", _actor_args(stack_artifacts, tmp_path, "actor2"))
     # the new actor gets the latest weights on joining (TRANSIENT_LOCAL) and the learner keeps its buffers
     _spin_until(node, lambda: any(int(v.get("weights_version", -1)) >= version for k, v in actors.items()
