@@ -137,15 +137,16 @@ class Agent:
 
     def _cql_penalty(self, tb: dict[str, torch.Tensor], q_data: torch.Tensor) -> torch.Tensor:
         """Per-critic CQL(H) penalty of the batch (``cql_weight``): N uniform and N policy actions per state,
-        one critic forward over all of them. [E]."""
-        s, n = tb["state"], self.cfg.cql_samples
+        one critic forward over all of them, on the first ``cql_batch`` rows. [E]."""
+        k = self.cfg.cql_batch or len(q_data[0])
+        s, n, q_data = tb["state"][:k], self.cfg.cql_samples, q_data[:, :k]
         s_rep = s.repeat_interleave(n, dim=0)  # row b·N + i
         a_rand = torch.rand(s_rep.shape[0], self.ac, generator=self.gen) * 2 - 1
         with torch.no_grad():  # the penalty trains the critics only (CQL: policy samples are constants)
             a_pi, log_pi = self.actor(s_rep)
         q_ood = self.critic(torch.cat([s_rep, s_rep]), torch.cat([a_rand, a_pi]))  # [E, 2·B·N]
         q_rand, q_pi = (q.reshape(q.shape[0], -1, n) for q in q_ood.chunk(2, dim=1))
-        mc = tb.get("mc_return") if self.cfg.cql_calibrated else None
+        mc = tb["mc_return"][:k] if self.cfg.cql_calibrated and "mc_return" in tb else None
         return conservative.continuous_penalty(q_data, q_rand, q_pi, log_pi.reshape(-1, n), self.ac, mc)
 
     def _gripper_step(self, tb: dict[str, torch.Tensor]) -> dict[str, float]:

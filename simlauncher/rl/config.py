@@ -121,6 +121,10 @@ class AgentConfig:
     cql_samples: int = 4
     """Uniform and policy action samples per state (N each) in the CQL log-sum-exp (CQL: 10; 4 keeps the
     extra critic forward at 8 × the batch on the 2-core CPU)."""
+    cql_batch: int | None = 64
+    """Rows of each minibatch the penalty is estimated on (the first k; the mixed sampler shuffles the
+    sources together, so they are a random subset); None: all. 64 of 256 with 4 + 4 samples keeps the extra
+    critic forward at 2 × the batch: on the full batch one update took ≈ 0.7 s on the loaded 2-core VM."""
     cql_calibrated: bool = True
     """Cal-QL (Nakamoto et al. 2023): floor the policy samples' Q at the row's Monte-Carlo return where it is
     known, so the penalty never pushes Q below what the behaviour achieved."""
@@ -137,8 +141,9 @@ class AgentConfig:
     def __post_init__(self) -> None:
         if self.actor_objective not in ACTOR_OBJECTIVES:
             raise ValueError(f"actor_objective must be one of {ACTOR_OBJECTIVES}, got {self.actor_objective!r}")
-        if self.cql_weight < 0 or self.cql_samples < 1:
-            raise ValueError(f"cql_weight must be ≥ 0 and cql_samples ≥ 1, got {self.cql_weight} and {self.cql_samples}")
+        if self.cql_weight < 0 or self.cql_samples < 1 or (self.cql_batch is not None and self.cql_batch < 1):
+            raise ValueError(f"cql_weight must be ≥ 0, cql_samples and cql_batch ≥ 1, got {self.cql_weight}, "
+                             f"{self.cql_samples} and {self.cql_batch}")
 
 
 @dataclass(frozen=True)
