@@ -36,3 +36,6 @@ groups:
   - name: seeds
     methods: [simlauncher]
     seeds: [1, 2]
+  - name: baseline_seeds   # added in a later session: the baselines' seeds 1 and 2, continued the same way
+    methods: [ibrl, rlpd]
+    seeds: [1, 2]
