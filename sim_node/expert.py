@@ -18,13 +18,26 @@ DEX_CLOSED[[3, 7, 11]] = 0.3
 DEX_CLOSED[[13, 14, 15]] = (1.75, 0.5, 0.3)
 
 
+FUNNEL_SLOPE = 2.0
+"""Height above the grasp point per metre of xy error in the 'funnel' approach (2: a 45°-ish cone, steep
+enough that the open fingers clear the toast's 2.2 cm top while still 1 cm off)."""
+APPROACHES = ("phased", "funnel")
+"""How the gripper tasks' expert reaches the grasp point. 'phased': hover 10 cm above, then descend (two
+phases switched by tolerances and timeouts). 'funnel': one Markov rule, the target height above the grasp
+point grows with the xy error (see ``ScriptedExpert._funnel``), so the command is a function of the
+observable state alone — what a BC policy, which cannot see the expert's phase, can imitate."""
+
+
 class ScriptedExpert:
     """Call ``act(env)`` once per step after ``env.reset()``; ``reset()`` between episodes."""
 
-    def __init__(self, task: str, human_like: bool = False, rng: np.random.Generator | None = None):
+    def __init__(self, task: str, human_like: bool = False, rng: np.random.Generator | None = None,
+                 approach: str = "phased"):
         if task not in ("pick_place", "pick_insert", "dex_grasp"):
             raise ValueError(f"no scripted expert for task {task!r}")
-        self.task, self.human_like = task, human_like
+        if approach not in APPROACHES:
+            raise ValueError(f"approach must be one of {APPROACHES}, got {approach!r}")
+        self.task, self.human_like, self.approach = task, human_like, approach
         self.rng = rng if rng is not None else np.random.default_rng(0)
         self.reset()
 
@@ -79,6 +92,8 @@ class ScriptedExpert:
 
     def _pick_and(self, env, s, grasp, place, lift_z, release_z_slack) -> np.ndarray:
         tcp = env.data.site_xpos[env.tcp_site]
+        if self.phase <= 1 and self.approach == "funnel":
+            return self._funnel(env, tcp, grasp)
         p = self.phase
         if p == 0:  # above the object, gripper open
             t = grasp + np.array([0, 0, 0.1])
@@ -115,6 +130,17 @@ class ScriptedExpert:
                 self._next()
             return self._gripper_action(np.zeros(3), GRIPPER_OPEN)
         return self._gripper_action(self._move(env, np.array([tcp[0], tcp[1], place[2] + 0.08])), GRIPPER_OPEN)
+
+    def _funnel(self, env, tcp, grasp) -> np.ndarray:
+        """Markov approach ('funnel'): aim at FUNNEL_SLOPE × (xy error) above the grasp point, capped at 10 cm,
+        gripper open; within 6 mm of the grasp point go to the closing phase. Far away it rises to 10 cm, and it
+        descends as it centres, never below the cone — no hidden phase, no timeout."""
+        err_xy = float(np.linalg.norm(grasp[:2] - tcp[:2]))
+        if self._near(env, grasp, 0.006):
+            self.phase, self.count = 2, 0
+            return self._gripper_action(np.zeros(3), GRIPPER_CLOSE)
+        target = grasp + np.array([0.0, 0.0, min(0.1, FUNNEL_SLOPE * err_xy)])
+        return self._gripper_action(self._move(env, target), GRIPPER_OPEN)
 
     # --- dex grasp ---------------------------------------------------------------------------
     def _hand_delta(self, env, target) -> np.ndarray:

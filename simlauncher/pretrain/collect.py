@@ -37,6 +37,9 @@ class CollectConfig:
     """Episodes to keep."""
     success_only: bool = True
     """Keep only successful episodes (failures are counted, not stored)."""
+    expert_approach: str = "phased"
+    """How the scripted expert reaches the grasp point (gripper tasks): 'phased' (hover, then descend) or
+    'funnel' (a Markov rule a BC policy can imitate; sim_node.expert.APPROACHES)."""
     action_noise: float = 0.0
     """Std of Gaussian noise added to the *executed* continuous action dims (clipped to [-1, 1]) while the
     stored label stays the source's action (DART, Laskey et al. 2017): the demos then cover the states a BC
@@ -84,7 +87,7 @@ def _expert_policy(cfg: CollectConfig, env, rng):
         return resolve_factory(cfg.expert_factory)(env, cfg.task, rng, human)
     from sim_node.expert import ScriptedExpert
 
-    expert = ScriptedExpert(cfg.task, human_like=human, rng=rng)  # fresh per episode: reset phases
+    expert = ScriptedExpert(cfg.task, human_like=human, rng=rng, approach=cfg.expert_approach)  # fresh per episode
     return lambda obs: expert.act(env)  # the expert reads privileged sim state from the env itself
 
 

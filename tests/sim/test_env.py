@@ -119,6 +119,22 @@ def test_expert_success_rate_twin(task):
     assert np.mean(wins) >= 0.9, f"{task}: expert success {np.mean(wins):.2f} over 20 seeds"
 
 
+def test_funnel_expert_inserts_and_its_approach_depends_on_the_state_alone():
+    env = SimLauncherEnv("pick_insert", render=False, seed=0)
+    wins = [run_episode(env, ScriptedExpert("pick_insert", approach="funnel"), seed=1000 + s)[0] for s in range(10)]
+    assert np.mean(wins) >= 0.9, f"funnel expert success {np.mean(wins):.2f} over 10 seeds"
+    # Markov: an expert that has been acting for 10 steps and a fresh one command the same at the same state
+    # (the phased expert's hover/descend switch would differ: it depends on its step counter and history)
+    env.reset(seed=3)
+    walked = ScriptedExpert("pick_insert", approach="funnel")
+    for _ in range(10):
+        env.step(walked.act(env))
+    assert walked.phase <= 1, "reached the grasp within 10 steps; pick another state"
+    np.testing.assert_array_equal(walked.act(env), ScriptedExpert("pick_insert", approach="funnel").act(env))
+    with pytest.raises(ValueError, match="approach"):
+        ScriptedExpert("pick_insert", approach="teleport")
+
+
 def test_profiles_differ_in_images_and_dynamics():
     twin = SimLauncherEnv("pick_place", "twin", image_size=64, seed=0)
     real = SimLauncherEnv("pick_place", "real", image_size=64, seed=0)

@@ -1,5 +1,6 @@
-"""Evaluation success vs env step for the 15 000-step round, every SimLauncher seed pooled (the suite's own
-PNGs draw its two groups apart).  .venv/bin/python docs/results/reduced_cpu_15k/plot_15k.py"""
+"""Evaluation success vs env step for the 15 000-step round, every seed of a method pooled over the suite's
+groups (the suite's own PNGs draw each group apart). Runs that have not reached 15 000 steps are left out.
+    .venv/bin/python docs/results/reduced_cpu_15k/plot_15k.py"""
 from pathlib import Path
 
 import matplotlib
@@ -10,9 +11,8 @@ import numpy as np
 from simlauncher.rl.train_log import read_csv
 
 HERE = Path(__file__).parent
-RUNS = {"SimLauncher (3 seeds)": sorted(HERE.glob("*/pick_place/simlauncher/seed*/evals.csv")),
-        "IBRL (seed 0)": [HERE / "main/pick_place/ibrl/seed0/evals.csv"],
-        "RLPD (seed 0)": [HERE / "main/pick_place/rlpd/seed0/evals.csv"]}
+STEPS = 15_000
+METHODS = {"simlauncher": "SimLauncher", "ibrl": "IBRL", "rlpd": "RLPD"}
 
 
 def curve(path):
@@ -20,9 +20,17 @@ def curve(path):
     return np.array([r["env_step"] for r in rows]), np.array([100 * r["success_rate"] for r in rows])
 
 
+def complete_curves(method):
+    curves = [curve(p) for p in sorted(HERE.glob(f"*/pick_place/{method}/seed*/evals.csv"))]
+    return [c for c in curves if len(c[0]) and c[0][-1] == STEPS]
+
+
 fig, ax = plt.subplots(figsize=(7, 4))
-for label, paths in RUNS.items():
-    curves = [curve(p) for p in paths]
+for method, name in METHODS.items():
+    curves = complete_curves(method)
+    if not curves:
+        continue
+    label = f"{name} ({len(curves)} seed{'s' if len(curves) > 1 else ''})"
     x, ys = curves[0][0], np.stack([c[1] for c in curves])
     ax.plot(x, ys.mean(0), marker="o", ms=3, label=label)
     if len(ys) > 1:
