@@ -1,5 +1,7 @@
 """Evaluation success vs env step for the 15 000-step round, every seed of a method pooled over the suite's
 groups (the suite's own PNGs draw each group apart). Runs that have not reached 15 000 steps are left out.
+Also prints the docs/results.md table: evaluation success (mean ± std over seeds) at every 3000 steps, the mean
+over 3000–15 000, and the running success of the last 20 training episodes at 15 000.
     .venv/bin/python docs/results/reduced_cpu_15k/plot_15k.py"""
 from pathlib import Path
 
@@ -20,9 +22,31 @@ def curve(path):
     return np.array([r["env_step"] for r in rows]), np.array([100 * r["success_rate"] for r in rows])
 
 
+def complete_runs(method):
+    """Run directories (under this folder) of ``method`` whose evaluations reached STEPS."""
+    runs = [p.parent for p in sorted(HERE.glob(f"*/pick_place/{method}/seed*/evals.csv"))]
+    done = [r for r in runs if len(curve(r / "evals.csv")[0]) and curve(r / "evals.csv")[0][-1] == STEPS]
+    return sorted(done, key=lambda r: int(r.name.removeprefix("seed")))
+
+
 def complete_curves(method):
-    curves = [curve(p) for p in sorted(HERE.glob(f"*/pick_place/{method}/seed*/evals.csv"))]
-    return [c for c in curves if len(c[0]) and c[0][-1] == STEPS]
+    return [curve(r / "evals.csv") for r in complete_runs(method)]
+
+
+def _pm(values) -> str:
+    v = np.asarray(values, float)
+    return f"{v.mean():.0f} ± {v.std():.0f}" if len(v) > 1 else f"{v[0]:.0f}"
+
+
+def table_row(method, name) -> str:
+    runs = complete_runs(method)
+    curves = [curve(r / "evals.csv") for r in runs]
+    at = lambda step: [y[list(x).index(step)] for x, y in curves]
+    mean_round = [y[(x >= 3000) & (x <= STEPS)].mean() for x, y in curves]
+    running = [100 * read_csv(r / "episodes.csv")[-1]["success_rate"] for r in runs]
+    seeds = ", ".join(r.name.removeprefix("seed") for r in runs)
+    cells = [_pm(at(s)) for s in range(0, STEPS + 1, 3000)] + [_pm(mean_round), _pm(running) + " %"]
+    return f"| {name} ({seeds}) | " + " | ".join(cells) + " |"
 
 
 fig, ax = plt.subplots(figsize=(7, 4))
@@ -43,3 +67,6 @@ ax.legend(fontsize=8, loc="lower right")
 fig.tight_layout()
 fig.savefig(HERE / "evals_15k.png", dpi=120)
 print(HERE / "evals_15k.png")
+for method, name in METHODS.items():
+    if complete_runs(method):
+        print(table_row(method, name))
