@@ -1,0 +1,37 @@
+# First RL round on pick_insert, now that a visuomotor BC inserts (docs/results.md "Where the pick_insert BC
+# fails": the funnel-expert BC at 128², 25 % in twin, 20 % in real). Inputs, all at 128² (the BC's input size):
+#   D_sim   = 100 funnel-expert demos (pretrain collect --expert-approach funnel, seed 0)
+#   sim-BC  = bc_funnel128_3000 (3000 steps, 128² recipe)
+#   D_real  = 20 successful sim-BC rollouts in `real` (experiment rollouts --image-size 128)
+#   human   = 20 stand-in human demos in `real` (expert_human, funnel approach, seed 7) + a human-BC head on the
+#             frozen sim encoder (experiment head-bc)
+# Agent defaults; the protocol of reduced_cpu_eval (evaluation trials every 1000 steps). Commands: docs/results.md.
+#   simlauncher experiment configs/experiments/reduced_cpu_insert.yaml
+name: reduced_cpu_insert
+description: pick_insert, seed 0, 3000 steps, SimLauncher / IBRL / RLPD with evaluation trials every 1000 steps.
+out_dir: runs/experiments/reduced_cpu_insert
+results_dir: docs/results/reduced_cpu_insert
+workers: 2
+reset_s: 10.0
+control_hz: 10.0
+train:
+  profile: real
+  steps: 3000
+  image_size: 128
+  utd: 1
+  batch_size: 256
+  warmup_steps: 500
+  checkpoint_every: 500
+  eval_every: 1000
+  eval_trials: 20
+tasks:
+  pick_insert:
+    sim_bc: runs/exp/pick_insert/bc_funnel128_3000/bc_policy.rec
+    human_bc: runs/exp/pick_insert/bc_human_funnel.rec
+    sim_demos: runs/exp/pick_insert/dfunnel128
+    real_demos: runs/exp/pick_insert/dreal_funnel
+    human_demos: runs/exp/pick_insert/human0_funnel128
+groups:
+  - name: main
+    methods: [simlauncher, ibrl, rlpd]
+    seeds: [0]
