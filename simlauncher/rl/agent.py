@@ -146,8 +146,13 @@ class Agent:
             a_pi, log_pi = self.actor(s_rep)
         q_ood = self.critic(torch.cat([s_rep, s_rep]), torch.cat([a_rand, a_pi]))  # [E, 2·B·N]
         q_rand, q_pi = (q.reshape(q.shape[0], -1, n) for q in q_ood.chunk(2, dim=1))
-        mc = tb["mc_return"][:k] if self.cfg.cql_calibrated and "mc_return" in tb else None
-        return conservative.continuous_penalty(q_data, q_rand, q_pi, log_pi.reshape(-1, n), self.ac, mc)
+        mc = self._cql_floor(tb)
+        return conservative.continuous_penalty(q_data, q_rand, q_pi, log_pi.reshape(-1, n), self.ac,
+                                               None if mc is None else mc[:k])
+
+    def _cql_floor(self, tb: dict[str, torch.Tensor]) -> torch.Tensor | None:
+        """The rows' MC returns for Cal-QL's floor (``cql_calibrated``), None when off or not in the batch."""
+        return tb.get("mc_return") if self.cfg.cql_calibrated else None
 
     def _gripper_step(self, tb: dict[str, torch.Tensor]) -> dict[str, float]:
         a_idx = gripper_index(tb["action"][:, self.ac])
@@ -164,8 +169,7 @@ class Agent:
         loss = td_loss * q.shape[0]
         extra: dict[str, float] = {}
         if self.cfg.cql_weight > 0:
-            mc = tb.get("mc_return") if self.cfg.cql_calibrated else None
-            penalty = conservative.discrete_penalty(q_all, a_idx, mc)
+            penalty = conservative.discrete_penalty(q_all, q, self._cql_floor(tb))
             loss = loss + self.cfg.cql_weight * penalty.sum()
             extra["grip_cql_penalty"] = penalty.mean().item()
         self.grip_opt.zero_grad(set_to_none=True)

@@ -40,9 +40,9 @@ def continuous_penalty(q_data: torch.Tensor, q_rand: torch.Tensor, q_pi: torch.T
     return (torch.logsumexp(scores, dim=-1) - q_data).mean(-1)
 
 
-def discrete_penalty(q_all: torch.Tensor, a_idx: torch.Tensor, mc_return: torch.Tensor | None = None) -> torch.Tensor:
+def discrete_penalty(q_all: torch.Tensor, q_data: torch.Tensor, mc_return: torch.Tensor | None = None) -> torch.Tensor:
     """Discrete CQL (the gripper critic's three commands): mean_B[ logsumexp_a Q(s, a) − Q(s, a_data) ], with
-    Cal-QL's floor at the MC return on every command. q_all [E, B, 3], a_idx [B] → [E]."""
-    q_data = q_all.gather(2, a_idx.view(1, -1, 1).expand(q_all.shape[0], -1, 1)).squeeze(-1)
+    Cal-QL's floor at the MC return on every command. q_all [E, B, 3], q_data [E, B] (q_all at the stored
+    commands) → [E]."""
     q_all = calibrate(q_all, mc_return)
     return (torch.logsumexp(q_all, dim=-1) - q_data).mean(-1)

@@ -34,7 +34,7 @@ def test_calibration_floors_policy_samples_at_the_mc_return_only_where_known():
 
 def test_discrete_penalty_raises_the_taken_command_and_lowers_the_others():
     q_all = torch.zeros(2, 1, 3, requires_grad=True)
-    pen = conservative.discrete_penalty(q_all, torch.tensor([2]))
+    pen = conservative.discrete_penalty(q_all, q_all[:, :, 2])  # the stored command: index 2
     assert pen.shape == (2,) and pen[0].item() == pytest.approx(math.log(3.0))
     pen.sum().backward()
     g = q_all.grad[0, 0]
