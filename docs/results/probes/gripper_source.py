@@ -9,9 +9,7 @@ through the same observation path; (c) the BC's continuous action with the gripp
 import sys
 
 import numpy as np
-import torch
 
-from simlauncher.nn.heads import gripper_value
 from simlauncher.rl.evaluation import EVAL_SEED, run_trials
 from simlauncher.rl.train_loop import load_checkpointed_run, obs_to_state
 
@@ -27,9 +25,7 @@ def main() -> None:
     def bc_with_gripper_critic(obs):
         state = obs_to_state(obs, run.ext)
         a = np.array(run.bc.act(state[None])[0], np.float32)
-        with torch.no_grad():
-            g = run.agent.grip(torch.as_tensor(state[None])).mean(0).argmax(-1)
-        a[ac] = float(gripper_value(g)[0])
+        a[ac] = run.agent.act(state, deterministic=True)[ac]  # the agent's own greedy gripper command
         return a
 
     for name, act in (("agent", run.eval_act), ("bc alone", bc_only), ("bc + gripper critic", bc_with_gripper_critic)):

@@ -24,13 +24,9 @@ def curve(path):
 
 def complete_runs(method):
     """Run directories (under this folder) of ``method`` whose evaluations reached STEPS."""
-    runs = [p.parent for p in sorted(HERE.glob(f"*/pick_place/{method}/seed*/evals.csv"))]
-    done = [r for r in runs if len(curve(r / "evals.csv")[0]) and curve(r / "evals.csv")[0][-1] == STEPS]
+    runs = [p.parent for p in HERE.glob(f"*/pick_place/{method}/seed*/evals.csv")]
+    done = [r for r in runs if (x := curve(r / "evals.csv")[0]).size and x[-1] == STEPS]
     return sorted(done, key=lambda r: int(r.name.removeprefix("seed")))
-
-
-def complete_curves(method):
-    return [curve(r / "evals.csv") for r in complete_runs(method)]
 
 
 def _pm(values) -> str:
@@ -38,8 +34,7 @@ def _pm(values) -> str:
     return f"{v.mean():.0f} ± {v.std():.0f}" if len(v) > 1 else f"{v[0]:.0f}"
 
 
-def table_row(method, name) -> str:
-    runs = complete_runs(method)
+def table_row(runs, name) -> str:
     curves = [curve(r / "evals.csv") for r in runs]
     at = lambda step: [y[list(x).index(step)] for x, y in curves]
     mean_round = [y[(x >= 3000) & (x <= STEPS)].mean() for x, y in curves]
@@ -49,11 +44,12 @@ def table_row(method, name) -> str:
     return f"| {name} ({seeds}) | " + " | ".join(cells) + " |"
 
 
+RUNS = {name: complete_runs(method) for method, name in METHODS.items()}
 fig, ax = plt.subplots(figsize=(7, 4))
-for method, name in METHODS.items():
-    curves = complete_curves(method)
-    if not curves:
+for name, runs in RUNS.items():
+    if not runs:
         continue
+    curves = [curve(r / "evals.csv") for r in runs]
     label = f"{name} ({len(curves)} seed{'s' if len(curves) > 1 else ''})"
     x, ys = curves[0][0], np.stack([c[1] for c in curves])
     ax.plot(x, ys.mean(0), marker="o", ms=3, label=label)
@@ -67,6 +63,6 @@ ax.legend(fontsize=8, loc="lower right")
 fig.tight_layout()
 fig.savefig(HERE / "evals_15k.png", dpi=120)
 print(HERE / "evals_15k.png")
-for method, name in METHODS.items():
-    if complete_runs(method):
-        print(table_row(method, name))
+for name, runs in RUNS.items():
+    if runs:
+        print(table_row(runs, name))
