@@ -124,7 +124,8 @@ class AgentConfig:
     cql_batch: int | None = 64
     """Rows of each minibatch the penalty is estimated on (the first k; the mixed sampler shuffles the
     sources together, so they are a random subset); None: all. 64 of 256 with 4 + 4 samples keeps the extra
-    critic forward at 2 × the batch: on the full batch one update took ≈ 0.7 s on the loaded 2-core VM."""
+    critic forward at 2 × the batch: on the full batch one update took ≈ 0.7 s on the loaded 2-core VM (probe q1's
+    1000 offline updates took ~12 min at load 3, docs/rl.md "Sixth round")."""
     cql_calibrated: bool = True
     """Cal-QL (Nakamoto et al. 2023): floor the policy samples' Q at the row's Monte-Carlo return where it is
     known, so the penalty never pushes Q below what the behaviour achieved."""

@@ -1,7 +1,7 @@
 """Where a pick_insert policy fails: per-episode stage reached, grasp offset and slot error (issue #4 probe).
 
     python docs/results/probes/insert_phases.py --policy runs/exp/pick_insert/bc_sim/bc_policy.rec --episodes 20 --image-size 64
-    python docs/results/probes/insert_phases.py --expert --episodes 20
+    python docs/results/probes/insert_phases.py --expert --episodes 20 [--approach funnel] [--profile real]
 
 Runs seeded episodes (the held-out evaluation scenes of simlauncher.rl.evaluation) of a BC export (masked
 images, as `pretrain eval` feeds them) or of the scripted expert, and records from the simulator's privileged
@@ -61,6 +61,8 @@ def main() -> None:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--policy", default="", help="BC export (bc_policy.rec)")
     p.add_argument("--expert", action="store_true", help="roll out the scripted expert instead")
+    p.add_argument("--approach", default="phased", help="the rolled-out expert's approach (sim_node.expert.APPROACHES); "
+                   "the reference expert for the action errors of a BC stays 'phased'")
     p.add_argument("--profile", default="twin")
     p.add_argument("--episodes", type=int, default=20)
     p.add_argument("--image-size", type=int, default=128, help="render size: the one the BC was trained on (its frames)")
@@ -76,7 +78,7 @@ def main() -> None:
 
     act = None if a.expert else eval_actor(EvalConfig(policy=a.policy, task="pick_insert"))
     env = SimLauncherEnv("pick_insert", profile=a.profile, image_size=a.image_size, render=not a.expert, seed=12345)
-    expert = ScriptedExpert("pick_insert")
+    expert = ScriptedExpert("pick_insert", approach=a.approach if a.expert else "phased")
     eps = [run_episode(env, act, expert, eval_scene_seed(k, 12345)) for k in range(a.episodes)]
     grasped = [e for e in eps if e["grasp_offset"] is not None]
     summary = {
