@@ -8,7 +8,7 @@
 # Agent defaults; the protocol of reduced_cpu_eval (evaluation trials every 1000 steps). Commands: docs/results.md.
 #   simlauncher experiment configs/experiments/reduced_cpu_insert.yaml
 name: reduced_cpu_insert
-description: pick_insert, seed 0, 3000 steps, SimLauncher / IBRL / RLPD with evaluation trials every 1000 steps.
+description: pick_insert, 3000 steps, SimLauncher / IBRL / RLPD (seeds 0-2) and SimLauncher w/o sim demos (seed 0), evaluation trials every 1000 steps.
 out_dir: runs/experiments/reduced_cpu_insert
 results_dir: docs/results/reduced_cpu_insert
 workers: 2
@@ -35,3 +35,11 @@ groups:
   - name: main
     methods: [simlauncher, ibrl, rlpd]
     seeds: [0]
+  # w/o sim demos first: does D_sim (twin, 25 % of every batch) hold SimLauncher's gripper critic back
+  # in `real`? (docs/results.md, "Sixth round": gripper_source probe)
+  - name: ablations
+    methods: [no_sim_demo]
+    seeds: [0]
+  - name: seeds
+    methods: [simlauncher, ibrl, rlpd]
+    seeds: [1, 2]

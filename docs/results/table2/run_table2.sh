@@ -3,8 +3,9 @@
 # Run from the repository root:  bash docs/results/table2/run_table2.sh   (T=runs/t2 by default; resumable:
 # a step whose log ends with its result JSON is skipped, collect/render skip finished bags, bc resumes from its
 # checkpoints, an eval with its JSON present is skipped).
-# Inputs reused from runs/prep.sh (100 expert demos runs/exp/pick_place/dsim, 20 stand-in human demos human0);
-# regenerated here when missing. Every step prints START/END lines with UTC time and wall seconds.
+# Inputs reused from scripts/prep_task_inputs.sh (100 expert demos runs/exp/pick_place/dsim, 20 stand-in human
+# demos human0); regenerated with it (ONLY=demos) when missing. Every step prints START/END lines with UTC time
+# and wall seconds.
 # STEPS1000 (default 4500) = BC steps of the 1000-demo row; EXTEND1000 (default 0 = off) = a second, longer
 # budget for the same run (resumed from its last checkpoint), evaluated separately. EXTRA_SEEDS (default 1;
 # "" = none) = BC seeds for a repeat of the rows up to 100 demos.
@@ -29,11 +30,8 @@ evals() {  # evals RUN TAG
 }
 BC="--task pick_place --batch-size 32 --seed 0 --checkpoint-every 250"
 
-# inputs (runs/prep.sh)
-[ -d $D/dsim ] || { step collect_sim100 $P collect --out $D/states_sim --task pick_place --source expert --episodes 100 --workers 1 --seed 0
-                    step render_sim100 $P render $D/states_sim --out $D/dsim --image-size 64 --workers 1; }
-[ -d $D/human0 ] || { step collect_human20 $P collect --out $D/states_human --task pick_place --profile real --source expert_human --episodes 20 --workers 1 --seed 7
-                      step render_human20 $P render $D/states_human --out $D/human0 --profile real --image-size 64 --jitter-pos-m 0 --jitter-angle-deg 0 --workers 1 --seed 7; }
+# inputs: D_sim (100 expert demos) and the 20 stand-in human demos, from the same script as the RL suites'
+[ -d $D/dsim ] && [ -d $D/human0 ] || step prep_demos env ONLY=demos scripts/prep_task_inputs.sh pick_place expert
 
 # rows up to 100 demos: the shipped recipe (1500 steps, batch 32, seed 0)
 for N in 100 10 20 50; do
