@@ -270,18 +270,17 @@ class Agent:
 
         Same numbers as ``act_tensor`` + ``q_value`` but each network runs once (the actor's 10 Hz budget)."""
         a, _ = self.actor(state, deterministic=deterministic)
-        gq = None
+        gq_all = None
         if self.grip is not None:
-            gq_all = self.grip(state)  # [E, 1, 3]
-            g = gq_all.mean(0)[0].argmax()
-            gq = self._reduce(gq_all)[0]
+            gq_all = self.grip(state)[:, 0]  # [E, 3]
+            g = gq_all.mean(0).argmax()
             if not deterministic and self.cfg.gripper_epsilon > 0 and torch.rand((), generator=self.gen) < self.cfg.gripper_epsilon:
                 g = torch.randint(0, 3, (), generator=self.gen)
             a = torch.cat([a, gripper_value(g).view(1, 1)], dim=-1)
         cand = torch.cat([a, other])
-        q = self._reduce(self.critic(state.expand(len(cand), -1), cand[:, : self.ac]))
-        if gq is not None:
-            q = 0.5 * (q + gq[gripper_index(cand[:, self.ac])])
+        q = self._score(self.critic(state.expand(len(cand), -1), cand[:, : self.ac]))
+        if gq_all is not None:
+            q = 0.5 * (q + self._score(gq_all[:, gripper_index(cand[:, self.ac])]))
         return a, q
 
     @torch.no_grad()
@@ -289,11 +288,29 @@ class Agent:
         """Q(s, a) used by the action proposal: the ensemble reduced by ``cfg.proposal_q`` (min or mean); for
         gripper tasks the average of that and the gripper critic's reduced value at a's gripper command (both
         estimate the same return, so averaging keeps the scale that β was chosen for). [B, D], [B, A] → [B]."""
+        if self.cfg.proposal_q == "min_advantage":
+            raise ValueError("proposal_q 'min_advantage' scores a_rl against a_bc as a pair; q_value scores rows "
+                             "one by one: use act_and_score")
         q = self._reduce(self.critic(state, action[:, : self.ac]))
         if self.grip is None:
             return q
         g = self._reduce(self.grip(state)).gather(1, gripper_index(action[:, self.ac])[:, None]).squeeze(1)
         return 0.5 * (q + g)
+
+    def _score(self, q_ens: torch.Tensor) -> torch.Tensor:
+        """[E, C] ensemble values of the proposal's candidates (a_rl first, then the others) → [C] scores.
+
+        'min' / 'mean': each candidate's Q reduced over the ensemble. 'min_advantage' (exactly two candidates,
+        a_rl and a_bc): a_bc scores its ensemble-mean Q and a_rl that plus its *worst-case advantage*
+        min_i [Q_i(a_rl) − Q_i(a_bc)], so a_rl wins only where every critic prefers it; the softmax sees only the
+        difference. Why: the ensemble members disagree by more than the gaps that decide a gripper command
+        (docs/rl.md, "Seventh round"); a per-candidate min still picks a_rl on such noise."""
+        if self.cfg.proposal_q != "min_advantage":
+            return self._reduce(q_ens)
+        if q_ens.shape[-1] != 2:
+            raise ValueError(f"proposal_q 'min_advantage' compares a_rl with one other action, got {q_ens.shape[-1]} candidates")
+        ref = q_ens[:, 1].mean(0)
+        return torch.stack([ref + (q_ens[:, 0] - q_ens[:, 1]).min(0).values, ref])
 
     def _reduce(self, q_ens: torch.Tensor) -> torch.Tensor:
         """[E, ...] ensemble values → [...] by ``cfg.proposal_q``."""
@@ -301,7 +318,7 @@ class Agent:
             return q_ens.min(0).values
         if self.cfg.proposal_q == "mean":
             return q_ens.mean(0)
-        raise ValueError(f"proposal_q must be 'min' or 'mean', got {self.cfg.proposal_q!r}")
+        raise ValueError(f"proposal_q must be 'min', 'mean' or 'min_advantage', got {self.cfg.proposal_q!r}")
 
     # ------------------------------------------------------------------ weights and checkpoints
     def _policy_modules(self) -> dict[str, torch.nn.Module]:

@@ -81,7 +81,9 @@ class AgentConfig:
     """False for the plain BC method: no updates, the BC policy acts."""
     proposal_q: str = "min"
     """Q used to score proposals: 'min' over the critic ensemble (pessimistic, as the TD target and IBRL's
-    ensemble min: actions far from the data, where critics disagree, score lower) or 'mean'."""
+    ensemble min: actions far from the data, where critics disagree, score lower), 'mean', or 'min_advantage'
+    (a_rl scored by its smallest advantage over a_bc across the ensemble: the RL action replaces the BC action
+    only where every critic prefers it; Agent._score)."""
     action_proposal: bool = True
     """IBRL action proposal: choose between a_rl and a_bc by softmax(β·Q)."""
     bootstrap_proposal: bool = True

@@ -2,10 +2,11 @@
 import math
 
 import numpy as np
+import pytest
 import torch
 
-from simlauncher.nn.heads import BCHead, BCPolicy
 from simlauncher.rl.agent import Agent
+from simlauncher.nn.heads import BCHead, BCPolicy, gripper_index
 from simlauncher.rl.config import AgentConfig, BetaConfig
 from simlauncher.rl.proposal import ActionProposal, BetaSchedule, proposal_probs
 from simlauncher.rl.toy import toy_task
@@ -75,6 +76,36 @@ def test_single_pass_scoring_matches_act_plus_q_value():
     a_rl, q = agent.act_and_score(s, a_bc, deterministic=True)
     assert torch.equal(a_rl, agent.act_tensor(s, True))
     assert torch.allclose(q, agent.q_value(torch.cat([s, s]), torch.cat([a_rl, a_bc])), atol=1e-6)
+
+
+def test_min_advantage_takes_the_rl_action_only_where_every_critic_prefers_it():
+    agent = Agent(AgentConfig(num_critics=2, critic_hidden=(16,), actor_hidden=(16,), proposal_q="min_advantage",
+                              bootstrap_proposal=False), toy_task(gripper=False), 3)
+    # member 1 prefers a_rl by 0.10, member 2 prefers a_bc by 0.02: a per-candidate min picks a_rl (0.36 > 0.30)
+    split = torch.tensor([[0.40, 0.30], [0.36, 0.38]])
+    assert proposal_probs(split.min(0).values.numpy(), math.inf).tolist() == [1.0, 0.0]
+    score = agent._score(split)
+    assert torch.allclose(score, torch.tensor([0.34 - 0.02, 0.34])) and score[0] < score[1]
+    agreed = torch.tensor([[0.40, 0.30], [0.39, 0.38]])
+    assert torch.allclose(agent._score(agreed)[0] - agent._score(agreed)[1], torch.tensor(0.01))
+
+
+def test_min_advantage_scores_the_pair_from_both_critics():
+    task = toy_task(gripper=True)
+    bc = BCPolicy(BCHead(3, task, hidden=(16,)))
+    cfg = AgentConfig(num_critics=4, critic_hidden=(16,), actor_hidden=(16,), gripper_hidden=(16,), proposal_q="min_advantage")
+    agent = Agent(cfg, task, 3, bc)
+    s = torch.randn(1, 3)
+    a_bc = bc.act_tensor(s)
+    a_rl, q = agent.act_and_score(s, a_bc, deterministic=True)
+    with torch.no_grad():
+        qc = agent.critic(torch.cat([s, s]), torch.cat([a_rl, a_bc])[:, :2])  # [E, 2]
+        qg = agent.grip(s)[:, 0][:, gripper_index(torch.cat([a_rl, a_bc])[:, 2])]  # [E, 2]
+    adv = 0.5 * ((qc[:, 0] - qc[:, 1]).min() + (qg[:, 0] - qg[:, 1]).min())
+    assert torch.allclose(q[0] - q[1], adv, atol=1e-6)
+    assert torch.allclose(q[1], 0.5 * (qc[:, 1].mean() + qg[:, 1].mean()), atol=1e-6)
+    with pytest.raises(ValueError, match="act_and_score"):
+        agent.q_value(s, a_bc)
 
 
 def test_train_cli_help_lists_options(capsys):

@@ -1,0 +1,47 @@
+"""Evaluation trials of trained agents under each proposal scoring rule (`proposal_q`), issue #9 seventh round.
+
+    MUJOCO_GL=egl .venv/bin/python docs/results/probes/proposal_rule.py RUN [RUN ...] [--rules min min_advantage]
+        [--trials 20] [--scene-base 12345] [--json F]
+
+Loads each run's latest checkpoint and runs its evaluation trials (deterministic acting, proposal argmax) once per
+rule, changing nothing but ``AgentConfig.proposal_q`` — the weights are the checkpoint's. ``--scene-base`` picks
+the scenes (``simlauncher.rl.evaluation.eval_scene_seed``): 12345 are the runs' own evaluation scenes; another base
+gives scenes no run was evaluated on. Prints successes per run and rule.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+from dataclasses import replace
+
+from simlauncher.rl.evaluation import run_trials
+from simlauncher.rl.train_loop import load_checkpointed_run
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("runs", nargs="+", help="training run directories (with latest.json)")
+    ap.add_argument("--rules", nargs="+", default=["min", "min_advantage"], help="proposal_q values to compare")
+    ap.add_argument("--trials", type=int, default=20, help="evaluation trials per run and rule")
+    ap.add_argument("--scene-base", type=int, default=12345, help="base seed of the scenes (12345: the runs' own)")
+    ap.add_argument("--json", help="write the results to this file")
+    args = ap.parse_args()
+    rows = []
+    for path in args.runs:
+        run = load_checkpointed_run(path)
+        env = run.env_factory(args.scene_base)
+        for rule in args.rules:
+            run.agent.cfg = replace(run.agent.cfg, proposal_q=rule)
+            res = run_trials(env, run.eval_act, args.trials, base=args.scene_base)
+            rows.append({"run": path, "env_step": run.env_step, "rule": rule, "scene_base": args.scene_base, **res})
+            print(f"{path} @ {run.env_step}: {rule}: {res['successes']}/{args.trials} "
+                  f"(mean length {res['mean_length']:.1f})", flush=True)
+        if hasattr(env, "close"):
+            env.close()
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(rows, f, indent=1)
+
+
+if __name__ == "__main__":
+    main()
