@@ -10,6 +10,10 @@ from dataclasses import dataclass, field
 
 ARM_JOINTS = tuple(f"panda_joint{i}" for i in range(1, 8))
 GRIPPER_JOINT = "panda_finger_width"  # total opening of the Franka Hand, metres
+GRIPPER_MAX_WIDTH = 0.08
+"""Full opening of the Franka Hand (m; Franka's datasheet, = 2 x sim_node.mjcf.FINGER_MAX)."""
+GRIPPER_OPEN_FRACTION = 0.95
+"""Wider than this fraction of GRIPPER_MAX_WIDTH counts as open (HIL-SERL's grasp-penalty wrapper uses 0.95)."""
 LEAP_JOINTS = tuple(f"leap_joint{i}" for i in range(16))
 GRIPPER_ACTION = "gripper"
 # Discrete gripper action, as HIL-SERL's grasp critic: index -> command value in the action vector.

@@ -18,7 +18,7 @@ from simlauncher.nn.heads import (BCPolicy, CriticEnsemble, GripperCritic, TanhG
 from simlauncher.rl import conservative, targets
 from simlauncher.rl.arrays import load_module_arrays, load_optimizer_arrays, module_arrays, optimizer_arrays
 from simlauncher.rl.config import AgentConfig
-from simlauncher.task_spec import TaskSpec
+from simlauncher.task_spec import GRIPPER_JOINT, GRIPPER_MAX_WIDTH, GRIPPER_OPEN_FRACTION, TaskSpec
 
 BATCH_KEYS = ("state", "action", "reward", "terminated", "next_state")
 
@@ -70,6 +70,7 @@ class Agent:
             self.grip_target = GripperCritic(state_dim, cfg.gripper_critics, cfg.gripper_hidden, cfg.critic_layer_norm)
             self.grip_target.load_state_dict(self.grip.state_dict())
             self.grip_opt = _adam(self.grip.parameters(), cfg.lr)
+        self.width_idx = self._width_index() if task.has_gripper and cfg.grasp_penalty_on == "toggle" else None
         self.num_updates = 0
         # The critic-only phase exists to evaluate a BC-initialised actor before improving it; an actor that
         # starts random (no BC policy to distil, e.g. RLPD) would only explore without learning meanwhile.
@@ -154,9 +155,25 @@ class Agent:
         """The rows' MC returns for Cal-QL's floor (``cql_calibrated``), None when off or not in the batch."""
         return tb.get("mc_return") if self.cfg.cql_calibrated else None
 
+    def _width_index(self) -> int:
+        """Index of the finger width in the state (features ‖ proprio), for toggle-based grasp penalties."""
+        if GRIPPER_JOINT not in self.task.proprio:
+            raise ValueError(f"grasp_penalty_on 'toggle' reads {GRIPPER_JOINT!r} from the proprio, which task "
+                             f"{self.task.name!r} does not have ({self.task.proprio}); use 'command'")
+        return self.state_dim - self.task.proprio_dim + self.task.proprio.index(GRIPPER_JOINT)
+
+    def _penalised_commands(self, state: torch.Tensor, a_idx: torch.Tensor) -> torch.Tensor:
+        """[B] bool: the stored gripper commands that pay ``grasp_penalty`` (see ``grasp_penalty_on``)."""
+        if self.cfg.grasp_penalty_on == "command":
+            return a_idx != 1
+        if self.cfg.grasp_penalty_on != "toggle":
+            raise ValueError(f"grasp_penalty_on must be 'command' or 'toggle', got {self.cfg.grasp_penalty_on!r}")
+        is_open = state[:, self.width_idx] > GRIPPER_OPEN_FRACTION * GRIPPER_MAX_WIDTH
+        return ((a_idx == 0) & is_open) | ((a_idx == 2) & ~is_open)  # close while open | open while closed
+
     def _gripper_step(self, tb: dict[str, torch.Tensor]) -> dict[str, float]:
         a_idx = gripper_index(tb["action"][:, self.ac])
-        reward = tb["reward"] + self.cfg.grasp_penalty * (a_idx != 1).float()
+        reward = tb["reward"] + self.cfg.grasp_penalty * self._penalised_commands(tb["state"], a_idx).float()
         with torch.no_grad():
             bc_idx = None
             if self.cfg.bootstrap_proposal and self.bc is not None:

@@ -71,6 +71,11 @@ class AgentConfig:
     grasp_penalty: float = -0.02
     """Added to the gripper critic's reward when the gripper command is not 'stay' (HIL-SERL: −0.02), so an
     untrained gripper critic learns that 'stay' is the default and opening mid-carry costs something."""
+    grasp_penalty_on: str = "command"
+    """Which gripper commands pay ``grasp_penalty``: 'command' = every command other than stay (an "open" sent while
+    already open pays too), or 'toggle' = only a command that changes the gripper's state, judged from the
+    finger width in the state as HIL-SERL's env wrapper does (close while open wider than
+    ``GRIPPER_OPEN_FRACTION`` of full, open while narrower); docs/rl.md, "Seventh round"."""
     gripper_epsilon: float = 0.02
     """ε-greedy exploration of the gripper when acting stochastically (a uniformly random open/stay/close).
     0.02, not 0.1: at 10 Hz a random command in every 10th step opens the gripper during a 40-step carry with

@@ -6,7 +6,9 @@ import torch
 from simlauncher.nn.heads import BCHead, BCPolicy
 from simlauncher.rl.agent import Agent
 from simlauncher.rl.arrays import load_npz, save_npz_atomic
+from simlauncher.rl.config import AgentConfig
 from simlauncher.rl.methods import METHODS, method_config
+from simlauncher.rl.toy import toy_task
 from simlauncher.task_spec import get_task
 
 SMALL = dict(num_critics=4, critic_hidden=(32,), actor_hidden=(32,), gripper_hidden=(32,), batch_size=16)
@@ -151,3 +153,24 @@ def test_crr_actor_clones_only_the_stored_actions_the_critic_prefers():
     assert agent.act(s[0], deterministic=True)[0] == pytest.approx(0.6, abs=0.1)
     with pytest.raises(ValueError, match="actor_objective"):
         Agent(method_config("rlpd", task, **SMALL, actor_objective="ppo")[0], task, 4)
+
+
+def test_toggle_grasp_penalty_charges_only_commands_that_change_the_gripper():
+    task = get_task("pick_place")
+    state_dim = 5 + task.proprio_dim
+    agent = Agent(AgentConfig(num_critics=2, critic_hidden=(16,), actor_hidden=(16,), gripper_hidden=(16,),
+                              grasp_penalty_on="toggle", bootstrap_proposal=False), task, state_dim)
+    state = torch.zeros(6, state_dim)
+    state[:3, -1] = 0.08  # fully open
+    state[3:, -1] = 0.02  # closed on an object
+    a_idx = torch.tensor([0, 1, 2, 0, 1, 2])  # close, stay, open, for an open then a closed gripper
+    assert agent._penalised_commands(state, a_idx).tolist() == [True, False, False, False, False, True]
+    command = Agent(AgentConfig(num_critics=2, critic_hidden=(16,), actor_hidden=(16,), gripper_hidden=(16,),
+                                bootstrap_proposal=False), task, state_dim)
+    assert command._penalised_commands(state, a_idx).tolist() == [True, False, True, True, False, True]
+
+
+def test_toggle_grasp_penalty_needs_the_finger_width_in_the_proprio():
+    with pytest.raises(ValueError, match="panda_finger_width"):
+        Agent(AgentConfig(num_critics=2, critic_hidden=(16,), actor_hidden=(16,), gripper_hidden=(16,),
+                          grasp_penalty_on="toggle", bootstrap_proposal=False), toy_task(gripper=True), 3)
