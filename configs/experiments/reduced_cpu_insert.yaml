@@ -31,6 +31,9 @@ tasks:
     sim_demos: runs/exp/pick_insert/dfunnel128
     real_demos: runs/exp/pick_insert/dreal_funnel
     human_demos: runs/exp/pick_insert/human0_funnel128
+    # Takeaway 3: the SAC state policy's 100 hybrid episodes (runs/pre2/s17_pi_seed1/hybrid: stored uniformly over its
+    # training, 68 successful), rendered: pretrain render runs/pre2/s17_pi_seed1/hybrid --out runs/exp/pick_insert/dhybrid128 --task pick_insert --image-size 128
+    sim_demos_hybrid: runs/exp/pick_insert/dhybrid128
 groups:
   - name: main
     methods: [simlauncher, ibrl, rlpd]
@@ -43,3 +46,16 @@ groups:
   - name: seeds
     methods: [simlauncher, ibrl, rlpd]
     seeds: [1, 2]
+  # SimLauncher with the 20 human demos in place of D_real (the sim-BC's own successes): is it the timing in the
+  # `real` data that IBRL's gripper critic has and SimLauncher's lacks? (docs/results.md, "Sixth round")
+  - name: human_dreal
+    methods: [simlauncher]
+    variant: human-dreal
+    inputs: {real_demos: human_demos}
+    seeds: [0]
+  # Takeaway 3 (paper §IV): hybrid D_sim (failures included) in place of the 100 success-only funnel demos
+  - name: takeaway3
+    methods: [simlauncher]
+    variant: hybrid
+    inputs: {sim_demos: sim_demos_hybrid}
+    seeds: [0, 1]

@@ -1,0 +1,40 @@
+# Takeaway 3 (paper §IV): SimLauncher with *hybrid* sim demos — rollouts stored uniformly through the PPO state
+# policy's training, failures included, post-rendered — against the success-only expert demos of
+# reduced_cpu_eval (its `main` SimLauncher runs are the comparison; same BC, D_real, seeds, settings).
+# Inputs: the state policy `pretrain state --run-dir runs/pre3/pp_state --task pick_place --total-env-steps 300000
+# --hybrid-episodes 100 --checkpoint-every 10` (seed 0), its hybrid episodes rendered with
+# `pretrain render runs/pre3/pp_state/hybrid --out runs/exp/pick_place/dsim_hybrid --task pick_place --image-size 64`.
+#   simlauncher experiment configs/experiments/reduced_cpu_takeaway3.yaml
+name: reduced_cpu_takeaway3
+description: pick_place, 3 seeds, 3000 steps, SimLauncher with hybrid D_sim (Takeaway 3), evaluation trials every 1000 steps.
+out_dir: runs/experiments/reduced_cpu_takeaway3
+results_dir: docs/results/reduced_cpu_takeaway3
+workers: 2
+reset_s: 10.0
+control_hz: 10.0
+train:
+  profile: real
+  steps: 3000
+  image_size: 64
+  utd: 1
+  batch_size: 256
+  warmup_steps: 500
+  checkpoint_every: 500
+  eval_every: 1000
+  eval_trials: 20
+  # as reduced_cpu_eval, whose SimLauncher runs are the success-only side of the comparison
+  agent_overrides: {gripper_epsilon: 0.1}
+tasks:
+  pick_place:
+    sim_bc: runs/exp/pick_place/bc_sim/bc_policy.rec
+    human_bc: runs/exp/pick_place/bc_human.rec
+    sim_demos: runs/exp/pick_place/dsim
+    real_demos: runs/exp/pick_place/dreal
+    human_demos: runs/exp/pick_place/human0
+    sim_demos_hybrid: runs/exp/pick_place/dsim_hybrid
+groups:
+  - name: takeaway3
+    methods: [simlauncher]
+    variant: hybrid
+    inputs: {sim_demos: sim_demos_hybrid}
+    seeds: [0, 1, 2]
