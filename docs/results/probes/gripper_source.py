@@ -1,6 +1,7 @@
 """Which part of an RL agent makes it succeed where its BC policy alone does not (pick_insert sixth round).
 
     MUJOCO_GL=egl .venv/bin/python docs/results/probes/gripper_source.py runs/experiments/reduced_cpu_insert/main/pick_insert/ibrl/seed0
+    MUJOCO_GL=egl .venv/bin/python docs/results/probes/gripper_source.py SIMLAUNCHER_RUN 20 IBRL_RUN
 
 Loads the run's latest checkpoint and runs 20 evaluation trials (the scenes and deterministic acting of the
 run's own evaluation) with: (a) the agent as evaluated (proposal argmax, gripper critic); (b) the BC policy alone,
@@ -28,7 +29,18 @@ def main() -> None:
         a[ac] = run.agent.act(state, deterministic=True)[ac]  # the agent's own greedy gripper command
         return a
 
-    for name, act in (("agent", run.eval_act), ("bc alone", bc_only), ("bc + gripper critic", bc_with_gripper_critic)):
+    variants = [("agent", run.eval_act), ("bc alone", bc_only), ("bc + gripper critic", bc_with_gripper_critic)]
+    if len(sys.argv) > 3:
+        other = load_checkpointed_run(sys.argv[3])
+
+        def bc_with_other_gripper_critic(obs):
+            state = obs_to_state(obs, run.ext)
+            a = np.array(run.bc.act(state[None])[0], np.float32)
+            a[ac] = other.agent.act(state, deterministic=True)[ac]
+            return a
+
+        variants.append((f"bc + gripper critic of {sys.argv[3]}", bc_with_other_gripper_critic))
+    for name, act in variants:
         res = run_trials(env, act, trials)
         print(f"{name}: {res['successes']}/{trials} (mean length {res['mean_length']:.1f})", flush=True)
 
