@@ -1,0 +1,15 @@
+"""Env factories for the pick_place state-policy regression probe (docs/results.md, "Rerun with the current sim").
+
+    PYTHONPATH=docs/results/probes .venv/bin/simlauncher pretrain state --env-factory ppo_physics:env_2ms \\
+        --run-dir runs/pre3/pp_state_2ms --task pick_place --total-env-steps 300000 --hybrid-episodes 0 --checkpoint-every 10
+
+``env_2ms``: the sim env with the 2 ms physics substep the 92 % policy was trained with (before 29eb7f4), the torque
+loop kept at 250 Hz (2 substeps per controller update); everything else is the current code.
+"""
+from sim_node.env import EnvConfig, SimLauncherEnv
+
+
+def env_2ms(task: str, profile: str = "twin", image_size: int = 128, render: bool = True, camera_jitter=None,
+            seed: int | None = None):
+    return SimLauncherEnv(task, profile=profile, image_size=image_size, render=render, camera_jitter=camera_jitter,
+                          seed=seed, config=EnvConfig(physics_dt=0.002, torque_every=2))
