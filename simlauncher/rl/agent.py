@@ -320,8 +320,9 @@ class Agent:
         'min' / 'mean': each candidate's Q reduced over the ensemble. 'min_advantage' (exactly two candidates,
         a_rl and a_bc): a_bc scores its ensemble-mean Q and a_rl that plus its *worst-case advantage*
         min_i [Q_i(a_rl) − Q_i(a_bc)], so a_rl wins only where every critic prefers it; the softmax sees only the
-        difference. Why: the ensemble members disagree by more than the gaps that decide a gripper command
-        (docs/rl.md, "Seventh round"); a per-candidate min still picks a_rl on such noise."""
+        difference. Why: the ensemble members disagree by more than the gaps that decide a gripper command, and a
+        per-candidate min still picks a_rl on such noise. Measured on the 15k pick_place checkpoints: no change
+        (48/60 either way; docs/rl.md, "Seventh round"), so it is off by default."""
         if self.cfg.proposal_q != "min_advantage":
             return self._reduce(q_ens)
         if q_ens.shape[-1] != 2:

@@ -69,8 +69,8 @@ class AgentConfig:
     gripper_hidden: tuple[int, ...] = (256, 256)
     """Hidden widths of the gripper critic."""
     grasp_penalty: float = -0.02
-    """Added to the gripper critic's reward when the gripper command is not 'stay' (HIL-SERL: −0.02), so an
-    untrained gripper critic learns that 'stay' is the default and opening mid-carry costs something."""
+    """Added to the gripper critic's reward for a gripper command that pays (``grasp_penalty_on``; HIL-SERL: −0.02),
+    so an untrained gripper critic learns that 'stay' is the default and opening mid-carry costs something."""
     grasp_penalty_on: str = "command"
     """Which gripper commands pay ``grasp_penalty``: 'command' = every command other than stay (an "open" sent while
     already open pays too), or 'toggle' = only a command that changes the gripper's state, judged from the
