@@ -5,6 +5,8 @@
 
 ``env_2ms``: the sim env with the 2 ms physics substep the 92 % policy was trained with (before 29eb7f4), the torque
 loop kept at 250 Hz (2 substeps per controller update); everything else is the current code.
+``env_any_width_grasp``: the current env, but a grasp counts at any finger opening (``GRASP_MIN_WIDTH`` = 0, as before
+f7fc5b6, which added the 1 cm minimum for the upright objects and applied it to the banana too).
 """
 from sim_node.env import EnvConfig, SimLauncherEnv
 
@@ -13,3 +15,12 @@ def env_2ms(task: str, profile: str = "twin", image_size: int = 128, render: boo
             seed: int | None = None):
     return SimLauncherEnv(task, profile=profile, image_size=image_size, render=render, camera_jitter=camera_jitter,
                           seed=seed, config=EnvConfig(physics_dt=0.002, torque_every=2))
+
+
+def env_any_width_grasp(task: str, profile: str = "twin", image_size: int = 128, render: bool = True,
+                        camera_jitter=None, seed: int | None = None):
+    import sim_node.tasks
+
+    sim_node.tasks.GRASP_MIN_WIDTH = 0.0  # read at call time by TaskLogic.grasped
+    return SimLauncherEnv(task, profile=profile, image_size=image_size, render=render, camera_jitter=camera_jitter,
+                          seed=seed)
