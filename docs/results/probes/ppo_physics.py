@@ -24,3 +24,12 @@ def env_any_width_grasp(task: str, profile: str = "twin", image_size: int = 128,
     sim_node.tasks.GRASP_MIN_WIDTH = 0.0  # read at call time by TaskLogic.grasped
     return SimLauncherEnv(task, profile=profile, image_size=image_size, render=render, camera_jitter=camera_jitter,
                           seed=seed)
+
+
+def env_2ms_any_width_grasp(task: str, profile: str = "twin", image_size: int = 128, render: bool = True,
+                            camera_jitter=None, seed: int | None = None):
+    """Both of the above: 8cf2c15's 2 ms substep and a grasp at any finger opening."""
+    import sim_node.tasks
+
+    sim_node.tasks.GRASP_MIN_WIDTH = 0.0
+    return env_2ms(task, profile=profile, image_size=image_size, render=render, camera_jitter=camera_jitter, seed=seed)
