@@ -70,6 +70,8 @@ class Agent:
             self.grip_target = GripperCritic(state_dim, cfg.gripper_critics, cfg.gripper_hidden, cfg.critic_layer_norm)
             self.grip_target.load_state_dict(self.grip.state_dict())
             self.grip_opt = _adam(self.grip.parameters(), cfg.lr)
+        if cfg.grasp_penalty_on not in ("command", "toggle"):
+            raise ValueError(f"grasp_penalty_on must be 'command' or 'toggle', got {cfg.grasp_penalty_on!r}")
         self.width_idx = self._width_index() if task.has_gripper and cfg.grasp_penalty_on == "toggle" else None
         self.num_updates = 0
         # The critic-only phase exists to evaluate a BC-initialised actor before improving it; an actor that
@@ -164,10 +166,8 @@ class Agent:
 
     def _penalised_commands(self, state: torch.Tensor, a_idx: torch.Tensor) -> torch.Tensor:
         """[B] bool: the stored gripper commands that pay ``grasp_penalty`` (see ``grasp_penalty_on``)."""
-        if self.cfg.grasp_penalty_on == "command":
+        if self.width_idx is None:  # 'command' (checked in __init__)
             return a_idx != 1
-        if self.cfg.grasp_penalty_on != "toggle":
-            raise ValueError(f"grasp_penalty_on must be 'command' or 'toggle', got {self.cfg.grasp_penalty_on!r}")
         is_open = state[:, self.width_idx] > GRIPPER_OPEN_FRACTION * GRIPPER_MAX_WIDTH
         return ((a_idx == 0) & is_open) | ((a_idx == 2) & ~is_open)  # close while open | open while closed
 
