@@ -41,8 +41,7 @@ def _pm(values) -> str:
     return f"{v.mean():.0f} ± {v.std():.0f}" if len(v) > 1 else f"{v[0]:.0f}"
 
 
-def table_row(runs, name: str, steps: int, every: int) -> str:
-    curves = [curve(r / "evals.csv") for r in runs]
+def table_row(runs, curves, name: str, steps: int, every: int) -> str:
     at = lambda step: [y[list(x).index(step)] for x, y in curves]
     mean_round = [y[(x >= every) & (x <= steps)].mean() for x, y in curves]
     running = [100 * read_csv(r / "episodes.csv")[-1]["success_rate"] for r in runs]
@@ -51,10 +50,9 @@ def table_row(runs, name: str, steps: int, every: int) -> str:
     return f"| {name} ({seeds}) | " + " | ".join(cells) + " |"
 
 
-def plot(runs_by_name: dict, args) -> None:
+def plot(curves_by_name: dict, args) -> None:
     fig, ax = plt.subplots(figsize=(7, 4))
-    for name, runs in runs_by_name.items():
-        curves = [curve(r / "evals.csv") for r in runs]
+    for name, curves in curves_by_name.items():
         label = f"{name} ({len(curves)} seed{'s' if len(curves) > 1 else ''})"
         x, ys = curves[0][0], np.stack([c[1] for c in curves])
         ax.plot(x, ys.mean(0), marker="o", ms=3, label=label)
@@ -84,9 +82,10 @@ def main() -> None:
                     if (runs := complete_runs(args.results, args.task, method, args.steps))}
     if not runs_by_name:
         raise SystemExit(f"{args.results}: no {args.task} run reached {args.steps} env steps")
-    plot(runs_by_name, args)
+    curves_by_name = {name: [curve(r / "evals.csv") for r in runs] for name, runs in runs_by_name.items()}
+    plot(curves_by_name, args)
     for name, runs in runs_by_name.items():
-        print(table_row(runs, name, args.steps, args.every))
+        print(table_row(runs, curves_by_name[name], name, args.steps, args.every))
 
 
 if __name__ == "__main__":

@@ -23,7 +23,12 @@ from simlauncher.rl.evaluation import EVAL_SEED, eval_scene_seed
 from simlauncher.rl.train_loop import load_checkpointed_run, obs_to_state
 
 EARLY_CLOSE_CM = 5.0
-"""A first "close" with the TCP more than this above the object centre is counted as an early close."""
+"""A first "close" with the TCP more than this above the object centre is counted as an early close (the banana is
+3.6 cm wide; the fingers close in ~2 steps)."""
+
+
+def closed_early(rec: dict) -> bool:
+    return (rec["first_close_height_cm"] or 0) > EARLY_CLOSE_CM
 
 
 def trace_trial(env, act, seed: int) -> dict:
@@ -66,9 +71,8 @@ def probe_run(path: str, trials: int, bc: bool) -> dict:
                "failures_with_regrasp": sum(r["grasps"] > 1 for r in fails),
                "failures_never_grasped": sum(r["grasps"] == 0 for r in fails),
                "failures_held_at_end": sum(r["held_at_end"] for r in fails),
-               # first close > 5 cm above the object centre (the banana is 3.6 cm wide; the fingers close in ~2 steps)
-               "failures_early_close": sum((r["first_close_height_cm"] or 0) > EARLY_CLOSE_CM for r in fails),
-               "successes_early_close": sum((r["first_close_height_cm"] or 0) > EARLY_CLOSE_CM for r in recs if r["success"])}
+               "failures_early_close": sum(map(closed_early, fails)),
+               "successes_early_close": sum(closed_early(r) for r in recs if r["success"])}
     return {"summary": summary, "trials": recs}
 
 

@@ -23,23 +23,17 @@ def main() -> None:
     def bc_only(obs):
         return run.bc.act(obs_to_state(obs, run.ext)[None])[0]
 
-    def bc_with_gripper_critic(obs):
-        state = obs_to_state(obs, run.ext)
-        a = np.array(run.bc.act(state[None])[0], np.float32)
-        a[ac] = run.agent.act(state, deterministic=True)[ac]  # the agent's own greedy gripper command
-        return a
-
-    variants = [("agent", run.eval_act), ("bc alone", bc_only), ("bc + gripper critic", bc_with_gripper_critic)]
-    if len(sys.argv) > 3:
-        other = load_checkpointed_run(sys.argv[3])
-
-        def bc_with_other_gripper_critic(obs):
+    def bc_with_gripper_critic_of(agent):
+        def act(obs):
             state = obs_to_state(obs, run.ext)
             a = np.array(run.bc.act(state[None])[0], np.float32)
-            a[ac] = other.agent.act(state, deterministic=True)[ac]
+            a[ac] = agent.act(state, deterministic=True)[ac]  # that agent's greedy gripper command
             return a
+        return act
 
-        variants.append((f"bc + gripper critic of {sys.argv[3]}", bc_with_other_gripper_critic))
+    variants = [("agent", run.eval_act), ("bc alone", bc_only), ("bc + gripper critic", bc_with_gripper_critic_of(run.agent))]
+    if len(sys.argv) > 3:
+        variants.append((f"bc + gripper critic of {sys.argv[3]}", bc_with_gripper_critic_of(load_checkpointed_run(sys.argv[3]).agent)))
     for name, act in variants:
         res = run_trials(env, act, trials)
         print(f"{name}: {res['successes']}/{trials} (mean length {res['mean_length']:.1f})", flush=True)

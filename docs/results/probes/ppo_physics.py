@@ -17,11 +17,15 @@ def env_2ms(task: str, profile: str = "twin", image_size: int = 128, render: boo
                           seed=seed, config=EnvConfig(physics_dt=0.002, torque_every=2))
 
 
-def env_any_width_grasp(task: str, profile: str = "twin", image_size: int = 128, render: bool = True,
-                        camera_jitter=None, seed: int | None = None):
+def _grasp_at_any_width() -> None:
     import sim_node.tasks
 
-    sim_node.tasks.GRASP_MIN_WIDTH = 0.0  # read at call time by TaskLogic.grasped
+    sim_node.tasks.GRASP_MIN_WIDTH = 0.0  # read at call time by TaskLogic.grasped (the envs live in this process)
+
+
+def env_any_width_grasp(task: str, profile: str = "twin", image_size: int = 128, render: bool = True,
+                        camera_jitter=None, seed: int | None = None):
+    _grasp_at_any_width()
     return SimLauncherEnv(task, profile=profile, image_size=image_size, render=render, camera_jitter=camera_jitter,
                           seed=seed)
 
@@ -29,7 +33,5 @@ def env_any_width_grasp(task: str, profile: str = "twin", image_size: int = 128,
 def env_2ms_any_width_grasp(task: str, profile: str = "twin", image_size: int = 128, render: bool = True,
                             camera_jitter=None, seed: int | None = None):
     """Both of the above: 8cf2c15's 2 ms substep and a grasp at any finger opening."""
-    import sim_node.tasks
-
-    sim_node.tasks.GRASP_MIN_WIDTH = 0.0
+    _grasp_at_any_width()
     return env_2ms(task, profile=profile, image_size=image_size, render=render, camera_jitter=camera_jitter, seed=seed)
