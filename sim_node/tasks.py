@@ -36,7 +36,13 @@ DEX_FLEX_CLOSED = 1.75  # rad: the expert's closing posture for those joints (si
 # 2.5 cm thick) and 3.1-3.5 cm (banana, 3.6 cm), so 1 cm separates "object between the pads" from "pinching air
 # or an edge". The LEAP hand's palm resting on the lid plus one fingertip also makes 2 contacts; the expert's
 # hand is >= 70 % flexed at its first real grasp, so half-flexed MCPs are required too.
-GRASP_MIN_WIDTH = 0.01  # m, total finger opening
+GRASP_MIN_WIDTH = 0.01  # m, total finger opening; tested for the toast only (GRASP_WIDTH_TASKS)
+# Not for the banana: with the test, PPO on pick_place never got going (0 % at 300k against 90 % without it,
+# seed 0, bisected to f7fc5b6; docs/pretrain.md "The pick_place regression"). Its early policies touch the
+# banana with both pads at widths <= 1 cm (80 of 474 grasped steps at 61k env steps), and the carry stage
+# those touches open is the stepping stone to real grasps; a flat banana cannot be knocked over, which is
+# what made the fake grasp harmful on the toast.
+GRASP_WIDTH_TASKS = ("pick_insert",)
 DEX_GRASP_MIN_FLEX = 0.5  # mean MCP flexion (fraction of DEX_FLEX_CLOSED)
 # Upright objects (toast 2.5 x 9 x 9 cm, can 6.6 x 12 cm) topple when the fingers sweep into them from the side.
 # A toppled toast cannot be inserted nor a toppled can be grasped from above, so reach progress is halved then,
@@ -228,13 +234,14 @@ class TaskLogic:
         return (TOPPLED_SCALE if toppled else 1.0) * (0.75 * _closeness(d) + 0.25 * hand)
 
     def grasped(self, s: SceneState) -> bool:
-        """Object held: both pads on it with the fingers apart (gripper), or >= 2 hand contacts with the MCPs
-        half flexed (LEAP); see GRASP_MIN_WIDTH / DEX_GRASP_MIN_FLEX."""
+        """Object held: both pads on it (gripper; for the toast with the fingers apart), or >= 2 hand contacts
+        with the MCPs half flexed (LEAP); see GRASP_MIN_WIDTH / GRASP_WIDTH_TASKS / DEX_GRASP_MIN_FLEX."""
         c = s.contacts
         if self.name == "dex_grasp":
             flex = float(np.mean(s.grip[DEX_FLEX] / DEX_FLEX_CLOSED))
             return bool(c["hand"] >= 2 and flex >= DEX_GRASP_MIN_FLEX)
-        return bool(c["left"] and c["right"] and s.grip[0] > GRASP_MIN_WIDTH)
+        apart = s.grip[0] > GRASP_MIN_WIDTH if self.name in GRASP_WIDTH_TASKS else True
+        return bool(c["left"] and c["right"] and apart)
 
     def privileged(self, s: SceneState) -> np.ndarray:
         c = s.contacts

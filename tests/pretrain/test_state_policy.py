@@ -134,6 +134,16 @@ def test_closed_fingers_pressing_on_the_object_are_not_a_grasp():
     assert dex.grasped(_scene("dex_grasp", can, can, flexed, {"hand": 3}))
 
 
+def test_both_pads_on_the_banana_count_as_a_grasp_at_any_width():
+    # The width test is the toast's only: PPO on pick_place needs the narrow early touches (sim_node.tasks).
+    from sim_node.tasks import TASK_LOGIC
+
+    logic = TASK_LOGIC["pick_place"]
+    banana = [0.5, 0.1, 0.02]
+    assert logic.grasped(_scene("pick_place", banana, banana, [0.0], {"left": True, "right": True}))
+    assert not logic.grasped(_scene("pick_place", banana, banana, [0.035], {"left": True}))
+
+
 @pytest.mark.parametrize("task", ["pick_insert", "dex_grasp"])
 def test_toppled_objects_pay_less_and_the_reach_comes_from_above(task):
     from sim_node.tasks import TASK_LOGIC

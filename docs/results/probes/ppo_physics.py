@@ -5,8 +5,13 @@
 
 ``env_2ms``: the sim env with the 2 ms physics substep the 92 % policy was trained with (before 29eb7f4), the torque
 loop kept at 250 Hz (2 substeps per controller update); everything else is the current code.
-``env_any_width_grasp``: the current env, but a grasp counts at any finger opening (``GRASP_MIN_WIDTH`` = 0, as before
-f7fc5b6, which added the 1 cm minimum for the upright objects and applied it to the banana too).
+``env_any_width_grasp``: a grasp counts at any positive finger opening (``GRASP_MIN_WIDTH`` = 0). Not the rule before
+f7fc5b6 (which added the 1 cm minimum for the upright objects and applied it to the banana too): that one had no width
+test at all, and widths <= 0 occur in PPO's early touches; ``env_no_width_rule`` restores it exactly (its first 14k
+env steps at 2 ms are bit-identical to 8cf2c15's run).
+
+The fix (sim_node.tasks.GRASP_WIDTH_TASKS: the width test for the toast only) made the width patches no-ops for
+pick_place on main; they reproduce the bisection from a worktree of a commit before it (PYTHONPATH=worktree:probes).
 """
 from sim_node.env import EnvConfig, SimLauncherEnv
 
@@ -35,3 +40,19 @@ def env_2ms_any_width_grasp(task: str, profile: str = "twin", image_size: int = 
     """Both of the above: 8cf2c15's 2 ms substep and a grasp at any finger opening."""
     _grasp_at_any_width()
     return env_2ms(task, profile=profile, image_size=image_size, render=render, camera_jitter=camera_jitter, seed=seed)
+
+
+def _grasp_without_width_rule() -> None:
+    import sim_node.tasks
+
+    # -inf, not 0: the rule before f7fc5b6 had no width test at all, and grasps at width <= 0 (pads pressed into
+    # the banana) counted then; GRASP_MIN_WIDTH = 0 still excluded them (run pp_state_anywidth diverged).
+    sim_node.tasks.GRASP_MIN_WIDTH = float("-inf")
+
+
+def env_no_width_rule(task: str, profile: str = "twin", image_size: int = 128, render: bool = True,
+                      camera_jitter=None, seed: int | None = None):
+    """The current env with f7fc5b6's grasp-width test removed (the pre-f7fc5b6 grasp rule)."""
+    _grasp_without_width_rule()
+    return SimLauncherEnv(task, profile=profile, image_size=image_size, render=render, camera_jitter=camera_jitter,
+                          seed=seed)
