@@ -111,7 +111,8 @@ def add_dataclass_args(parser, cls: type, prefix: str = "", nested: dict | None 
             add_dataclass_args(parser, type(default), f"{prefix}{f.name}_", nested)
             continue
         flag, dest = "--" + (prefix + f.name).replace("_", "-"), prefix + f.name
-        help_ = f"{docs.get(f.name, '')} (default: {default})"
+        # argparse %-formats help strings; a docstring quoting a success rate ("90 %") must not break --help.
+        help_ = f"{docs.get(f.name, '')} (default: {default})".replace("%", "%%")
         if isinstance(default, bool):
             parser.add_argument(flag, dest=dest, default=default, action=argparse.BooleanOptionalAction, help=help_)
         elif isinstance(default, tuple):

@@ -33,6 +33,10 @@ class AugmentConfig:
     """Saturation factor drawn uniformly from [1 - s, 1 + s] (blend with the grey image)."""
     keep_background: bool = True
     """Keep all-zero (masked background) pixels at 0 under colour jitter."""
+    rotate_deg: float = 0.0
+    """In-plane rotation drawn uniformly from ±deg per image (0: off). A camera's roll is the part of an extrinsic
+    error a shift cannot imitate: 1.5° of roll on the side camera alone took the 1000-demo BC from 90 % to 20 %
+    (docs/results.md, Table II "Which camera poses")."""
 
 
 def _flat(x: torch.Tensor) -> tuple[torch.Tensor, tuple[int, ...]]:
@@ -56,6 +60,21 @@ def random_shift(x: torch.Tensor, pad: int = 4, generator: torch.Generator | Non
     cols = (torch.arange(w)[None, :] + ox[:, None])[:, None, :]  # [n, 1, w]
     out = padded[torch.arange(n)[:, None, None], :, rows, cols]  # [n, h, w, 3]
     return out.permute(0, 3, 1, 2).reshape(shape)
+
+
+def random_rotate(x: torch.Tensor, max_deg: float, generator: torch.Generator | None = None) -> torch.Tensor:
+    """Each image in ``[..., 3, H, W]`` rotated about its centre by an independent angle in [-max_deg, max_deg]
+    (bilinear; pixels rotated in from outside the frame are 0, the masked background's value)."""
+    if max_deg <= 0:
+        return x
+    flat, shape = _flat(x)
+    n = flat.shape[0]
+    theta = (torch.rand(n, generator=generator) * 2.0 - 1.0) * (max_deg * torch.pi / 180.0)
+    cos, sin, zero = torch.cos(theta), torch.sin(theta), torch.zeros(n)
+    affine = torch.stack([torch.stack([cos, -sin, zero], 1), torch.stack([sin, cos, zero], 1)], 1).to(flat.dtype)
+    grid = F.affine_grid(affine, list(flat.shape), align_corners=False)
+    out = F.grid_sample(flat, grid, mode="bilinear", padding_mode="zeros", align_corners=False)
+    return out.clamp(0.0, 1.0).reshape(shape)
 
 
 def _uniform(n: int, strength: float, generator: torch.Generator | None) -> torch.Tensor:
@@ -94,6 +113,7 @@ class Augmenter:
 
     def __call__(self, x: torch.Tensor) -> torch.Tensor:
         c = self.cfg
+        x = random_rotate(x, c.rotate_deg, self.generator)
         x = random_shift(x, c.shift_pad, self.generator)
         if c.brightness > 0 or c.contrast > 0 or c.saturation > 0:
             x = color_jitter(x, c.brightness, c.contrast, c.saturation, c.keep_background, self.generator)
