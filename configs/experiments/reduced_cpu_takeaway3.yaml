@@ -1,9 +1,11 @@
 # Takeaway 3 (paper §IV): SimLauncher with *hybrid* sim demos — rollouts stored uniformly through the PPO state
 # policy's training, failures included, post-rendered — against the success-only expert demos of
-# reduced_cpu_eval (its `main` SimLauncher runs are the comparison; same BC, D_real, seeds, settings).
-# Inputs: the state policy `pretrain state --run-dir runs/pre3/pp_state --task pick_place --total-env-steps 300000
-# --hybrid-episodes 100 --checkpoint-every 10` (seed 0), its hybrid episodes rendered with
-# `pretrain render runs/pre3/pp_state/hybrid --out runs/exp/pick_place/dsim_hybrid --task pick_place --image-size 64`.
+# reduced_cpu_eval (same BC, D_real, seeds, settings). Group `success_only` reruns reduced_cpu_eval's SimLauncher
+# runs with the current code, so both sides of the comparison come from one commit.
+# Inputs: the state policy `pretrain state --run-dir runs/pre3/pp_state_fixed --task pick_place --total-env-steps 300000
+# --hybrid-episodes 100 --checkpoint-every 10` (seed 0; 100 episodes spread over its 300k steps, 3 successful), rendered
+# with `pretrain render runs/pre3/pp_state_fixed/hybrid --out runs/exp/pick_place/dsim_hybrid --task pick_place
+# --image-size 64 --workers 1`.
 #   simlauncher experiment configs/experiments/reduced_cpu_takeaway3.yaml
 name: reduced_cpu_takeaway3
 description: pick_place, 3 seeds, 3000 steps, SimLauncher with hybrid D_sim (Takeaway 3), evaluation trials every 1000 steps.
@@ -37,4 +39,7 @@ groups:
     methods: [simlauncher]
     variant: hybrid
     inputs: {sim_demos: sim_demos_hybrid}
+    seeds: [0, 1, 2]
+  - name: success_only
+    methods: [simlauncher]
     seeds: [0, 1, 2]

@@ -35,7 +35,7 @@ def franka(node_procs, rclpy_context):
     probe = Probe(rclpy_context)
     for topic, typ in ((T.tcp_pose, PoseStamped), (T.joint_states, JointState), (T.task_status, JointState)):
         probe.listen(typ, topic)
-    probe.wait(lambda: all(t in probe.latest for t in (T.tcp_pose, T.joint_states, T.task_status)), 20, "driver topics")
+    probe.wait(lambda: all(t in probe.latest for t in (T.tcp_pose, T.joint_states, T.task_status)), 60, "driver topics")  # process start
     probe.wait(lambda: probe.publisher(T.command).get_subscription_count() > 0, 10, "command subscription")
     yield proc, probe
     probe.close()

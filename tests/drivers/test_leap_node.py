@@ -33,7 +33,7 @@ def test_delta_commands_frozen_joints_and_torque_off(node_procs, rclpy_context, 
     proc = start(node_procs, emu)
     probe = Probe(rclpy_context)
     probe.listen(JointState, HAND_TOPIC)
-    probe.wait(lambda: HAND_TOPIC in probe.latest, 20, "hand joint_states")
+    probe.wait(lambda: HAND_TOPIC in probe.latest, 60, "hand joint_states")  # process start: slow on a loaded 2-core VM
     assert list(probe.latest[HAND_TOPIC].name) == list(LEAP_JOINTS)
     assert all(m.get(ct.OPERATING_MODE) == ct.MODE_CURRENT_BASED_POSITION and m.get(ct.TORQUE_ENABLE) for m in bus.motors.values())
     probe.wait(lambda: probe.publisher(T.command).get_subscription_count() > 0, 10, "command subscription")
