@@ -8,7 +8,7 @@
 # --image-size 64 --workers 1`.
 #   simlauncher experiment configs/experiments/reduced_cpu_takeaway3.yaml
 name: reduced_cpu_takeaway3
-description: pick_place, 3 seeds, 3000 steps, SimLauncher with hybrid D_sim (Takeaway 3), evaluation trials every 1000 steps.
+description: pick_place, 5 seeds, 3000 steps, SimLauncher with hybrid D_sim (Takeaway 3), evaluation trials every 1000 steps.
 out_dir: runs/experiments/reduced_cpu_takeaway3
 results_dir: docs/results/reduced_cpu_takeaway3
 workers: 2
@@ -39,7 +39,7 @@ groups:
     methods: [simlauncher]
     variant: hybrid
     inputs: {sim_demos: sim_demos_hybrid}
-    seeds: [0, 1, 2]
+    seeds: [0, 1, 2, 3, 4]
   - name: success_only
     methods: [simlauncher]
-    seeds: [0, 1, 2]
+    seeds: [0, 1, 2, 3, 4]
