@@ -1,7 +1,8 @@
 # Takeaway 3 (paper §IV): SimLauncher with *hybrid* sim demos — rollouts stored uniformly through the PPO state
 # policy's training, failures included, post-rendered — against the success-only expert demos of
 # reduced_cpu_eval (same BC, D_real, seeds, settings). Group `success_only` reruns reduced_cpu_eval's SimLauncher
-# runs with the current code, so both sides of the comparison come from one commit.
+# runs with the current code, so both sides of the comparison come from one commit; `success_only_300` has as many
+# D_sim steps as the hybrid set.
 # Inputs: the state policy `pretrain state --run-dir runs/pre3/pp_state_fixed --task pick_place --total-env-steps 300000
 # --hybrid-episodes 100 --checkpoint-every 10` (seed 0; 100 episodes spread over its 300k steps, 3 successful), rendered
 # with `pretrain render runs/pre3/pp_state_fixed/hybrid --out runs/exp/pick_place/dsim_hybrid --task pick_place
@@ -34,6 +35,9 @@ tasks:
     real_demos: runs/exp/pick_place/dreal
     human_demos: runs/exp/pick_place/human0
     sim_demos_hybrid: runs/exp/pick_place/dsim_hybrid
+    # 300 success-only expert demos (episodes 0-299 of Table II's 1000, runs/t2/dsim1000, copied): as many steps
+    # as the hybrid set (14 296 against 14 760), to tell "failures in D_sim" from "more D_sim"
+    sim_demos_expert300: runs/exp/pick_place/dsim_expert300
 groups:
   - name: takeaway3
     methods: [simlauncher]
@@ -42,4 +46,9 @@ groups:
     seeds: [0, 1, 2, 3, 4]
   - name: success_only
     methods: [simlauncher]
+    seeds: [0, 1, 2, 3, 4]
+  - name: success_only_300
+    methods: [simlauncher]
+    variant: expert300
+    inputs: {sim_demos: sim_demos_expert300}
     seeds: [0, 1, 2, 3, 4]

@@ -21,7 +21,8 @@ from simlauncher.rl.train_log import read_csv
 METHODS = {"simlauncher": "SimLauncher", "ibrl": "IBRL", "rlpd": "RLPD", "no_sim_demo": "w/o sim demos",
            "no_real_demo": "w/o real demos", "no_action_proposal": "w/o action proposal", "bc": "BC",
            # suite variants (group `variant:`), run directories named method-variant
-           "simlauncher-hybrid": "SimLauncher, hybrid D_sim", "simlauncher-human-dreal": "SimLauncher, human demos as D_real"}
+           "simlauncher-hybrid": "SimLauncher, hybrid D_sim", "simlauncher-human-dreal": "SimLauncher, human demos as D_real",
+           "simlauncher-expert300": "SimLauncher, 300 expert demos as D_sim"}
 
 
 def curve(path):
