@@ -37,9 +37,9 @@ DEX_FLEX_CLOSED = 1.75  # rad: the expert's closing posture for those joints (si
 # or an edge". The LEAP hand's palm resting on the lid plus one fingertip also makes 2 contacts; the expert's
 # hand is >= 70 % flexed at its first real grasp, so half-flexed MCPs are required too.
 GRASP_MIN_WIDTH = 0.01  # m, total finger opening; tested for the toast only (GRASP_WIDTH_TASKS)
-# Not for the banana: with the test, PPO on pick_place never got going (0 % at 300k against 90 % without it,
-# seed 0, bisected to f7fc5b6; docs/pretrain.md "The pick_place regression"). Its early policies touch the
-# banana with both pads at widths <= 1 cm (80 of 474 grasped steps at 61k env steps), and the carry stage
+# Not for the banana: with the test, PPO on pick_place never got going (stage 1 in 2-4 % of episodes until 145k,
+# seed 0; bisected to f7fc5b6, docs/results.md "Rerun with the current code"). Its early policies touch the
+# banana with both pads at widths <= 1 cm (31 of 332 grasped steps at 61k env steps), and the carry stage
 # those touches open is the stepping stone to real grasps; a flat banana cannot be knocked over, which is
 # what made the fake grasp harmful on the toast.
 GRASP_WIDTH_TASKS = ("pick_insert",)

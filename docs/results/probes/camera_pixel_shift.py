@@ -1,6 +1,6 @@
 """How far does a camera offset move the workspace in the image? Pixel shift of the cameras' look-at point
-(the workspace centre, sim_node.mjcf.CAMERAS) under the `real` offsets and the variants of camera_offsets.py,
-against the distribution of shifts the rendered demos saw (uniform jitter, ±POS m / ±DEG° per axis).
+(the workspace centre, sim_node.mjcf.CAMERAS) under the `real` offsets (each camera, and its position and rotation
+apart), against the distribution of shifts the rendered demos saw (uniform jitter, ±POS m / ±DEG° per axis).
 
     .venv/bin/python docs/results/probes/camera_pixel_shift.py [POS_M DEG]     # default 0.02 2 (the cam2 rendering)
 
@@ -12,6 +12,7 @@ import sys
 import mujoco
 import numpy as np
 import yaml
+from camera_offsets import BASE  # the profile the offsets come from (this directory)
 
 from sim_node.mjcf import CAMERAS, look_at_xyaxes
 
@@ -46,7 +47,7 @@ def shift(cam: str, pos_off, euler_deg) -> float:
 
 
 def main(pos_m: float, deg: float) -> None:
-    offs = yaml.safe_load(open("docs/results/table2/gap_profiles/real_cameras.yaml"))["camera_offsets"]
+    offs = yaml.safe_load(BASE.read_text())["camera_offsets"]
     rng = np.random.default_rng(0)
     for cam, o in offs.items():
         train = np.array([shift(cam, rng.uniform(-pos_m, pos_m, 3), rng.uniform(-deg, deg, 3)) for _ in range(5000)])

@@ -22,15 +22,15 @@ def env_2ms(task: str, profile: str = "twin", image_size: int = 128, render: boo
                           seed=seed, config=EnvConfig(physics_dt=0.002, torque_every=2))
 
 
-def _grasp_at_any_width() -> None:
+def _set_grasp_min_width(width: float) -> None:
     import sim_node.tasks
 
-    sim_node.tasks.GRASP_MIN_WIDTH = 0.0  # read at call time by TaskLogic.grasped (the envs live in this process)
+    sim_node.tasks.GRASP_MIN_WIDTH = width  # read at call time by TaskLogic.grasped (the envs live in this process)
 
 
 def env_any_width_grasp(task: str, profile: str = "twin", image_size: int = 128, render: bool = True,
                         camera_jitter=None, seed: int | None = None):
-    _grasp_at_any_width()
+    _set_grasp_min_width(0.0)
     return SimLauncherEnv(task, profile=profile, image_size=image_size, render=render, camera_jitter=camera_jitter,
                           seed=seed)
 
@@ -38,21 +38,16 @@ def env_any_width_grasp(task: str, profile: str = "twin", image_size: int = 128,
 def env_2ms_any_width_grasp(task: str, profile: str = "twin", image_size: int = 128, render: bool = True,
                             camera_jitter=None, seed: int | None = None):
     """Both of the above: 8cf2c15's 2 ms substep and a grasp at any finger opening."""
-    _grasp_at_any_width()
+    _set_grasp_min_width(0.0)
     return env_2ms(task, profile=profile, image_size=image_size, render=render, camera_jitter=camera_jitter, seed=seed)
-
-
-def _grasp_without_width_rule() -> None:
-    import sim_node.tasks
-
-    # -inf, not 0: the rule before f7fc5b6 had no width test at all, and grasps at width <= 0 (pads pressed into
-    # the banana) counted then; GRASP_MIN_WIDTH = 0 still excluded them (run pp_state_anywidth diverged).
-    sim_node.tasks.GRASP_MIN_WIDTH = float("-inf")
 
 
 def env_no_width_rule(task: str, profile: str = "twin", image_size: int = 128, render: bool = True,
                       camera_jitter=None, seed: int | None = None):
-    """The current env with f7fc5b6's grasp-width test removed (the pre-f7fc5b6 grasp rule)."""
-    _grasp_without_width_rule()
+    """The current env with f7fc5b6's grasp-width test removed (the pre-f7fc5b6 grasp rule).
+
+    -inf, not 0: the rule before f7fc5b6 had no width test at all, and grasps at width <= 0 (pads pressed into the
+    banana) counted then; GRASP_MIN_WIDTH = 0 still excluded them (run pp_state_anywidth diverged)."""
+    _set_grasp_min_width(float("-inf"))
     return SimLauncherEnv(task, profile=profile, image_size=image_size, render=render, camera_jitter=camera_jitter,
                           seed=seed)
