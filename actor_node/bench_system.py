@@ -92,9 +92,13 @@ def _probe(task, seconds: float, robot: str = "robot", on_first_command=None):
 
 
 def sim_diag(diag: dict) -> dict:
-    """The sim's own pacing counters (ticks missed, observations published after tick + offset)."""
+    """The sim's own pacing counters (ticks missed, observations published after tick + offset) and the
+    full-collection pauses of the sim and the mask tracker (``tracker_gc_*``: the first camera's status)."""
     sim = next((v for k, v in diag.items() if k.startswith("sim")), {})
-    return {k: sim[k] for k in ("ticks_missed", "published_late") if k in sim}
+    out = {k: sim[k] for k in ("ticks_missed", "published_late", "gc_full_count", "gc_full_max_ms") if k in sim}
+    tracker = next((v for k, v in diag.items() if k.startswith("mask_tracker")), {})
+    out.update({f"tracker_{k}": tracker[k] for k in ("gc_full_count", "gc_full_max_ms") if k in tracker})
+    return out
 
 
 def _pct(x, q):

@@ -59,8 +59,9 @@ def _build_node():
             if self.service.annotation_error:
                 self.get_logger().error(self.service.annotation_error)
             self.get_logger().info(f"tracking {self.service.cameras} of /{self.cfg.robot} with backend {self.cfg.backend}")
-            from simlauncher.realtime import set_realtime
+            from simlauncher.realtime import freeze_startup_objects, set_realtime
 
+            self.gc_timer = freeze_startup_objects()  # backend models, rclpy: out of every full collection
             why = set_realtime(self.cfg.realtime_priority)  # the node is built on the thread that spins it
             if why:
                 self.get_logger().warning(f"realtime_priority={self.cfg.realtime_priority} not applied: {why}")
@@ -122,6 +123,7 @@ def _build_node():
                 lat = self.latency[cam]
                 values["latency_p99_ms"] = f"{np.percentile(lat, 99) * 1e3:.1f}" if lat else "nan"
                 values.update({k: v for k, v in rej.items() if f"/camera/{cam}/" in k})
+                values.update(dict(self.gc_timer.as_key_values()))
                 arr.status.append(DiagnosticStatus(
                     level=bytes([int(st.level)]), name=f"mask_tracker: /{self.cfg.robot}/{cam}",
                     message=st.message, hardware_id=f"{self.cfg.robot}/{cam}",

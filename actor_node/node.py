@@ -29,22 +29,10 @@ def _tune_runtime(core) -> None:
       Python code; a control step waiting for it then waits ≤ 1 ms instead of ≤ 5 ms.
     Full-collection pauses are timed into the diagnostics (``gc_full_ms_*``).
     """
-    import gc
+    from simlauncher.realtime import freeze_startup_objects
 
-    gc.collect()
-    gc.freeze()
+    freeze_startup_objects(on_pause_ms=lambda ms: core.record_timing("gc_full", ms))
     sys.setswitchinterval(0.001)
-    started = {}
-
-    def on_gc(phase, info):
-        if info.get("generation") != 2:
-            return
-        if phase == "start":
-            started["t"] = time.perf_counter()
-        elif "t" in started:
-            core.record_timing("gc_full", (time.perf_counter() - started.pop("t")) * 1e3)
-
-    gc.callbacks.append(on_gc)
 
 
 def _build_node(cfg_args):

@@ -191,3 +191,58 @@ def run_episode(env, expert: ScriptedExpert, seed: int | None = None) -> tuple[b
         if term or trunc:
             return bool(info["success"]), t + 1
     return False, env.task_spec.max_episode_steps
+
+
+EARLY_CLOSE_SHARE = 0.5
+"""Share of ``EarlyCloseExpert`` episodes with an injected early close (half: the demos keep as many plain
+approaches as recoveries)."""
+EARLY_CLOSE_MIN_HEIGHT_M = 0.05
+"""An injected close starts only with the TCP this far above the object centre: the "first close > 5 cm above
+the banana" that began 9 of the 12 failures of the 15 000-step pick_place agents (docs/rl.md, seventh round)."""
+EARLY_CLOSE_STEPS = (2, 5)
+"""Injected close commands, drawn from [low, high): two or more steps shut the fingers completely (the agent's
+fingers were shut two steps after its close)."""
+EARLY_CLOSE_START = (2, 12)
+"""Approach step, drawn from [low, high), from which the injection may start (the agent's came at step 13 at the
+latest)."""
+
+
+class EarlyCloseExpert:
+    """Recovery demos for a gripper critic: the scripted expert, except that in ``EARLY_CLOSE_SHARE`` of the
+    episodes it commands "close" during the approach, high above the object, for a few steps and then carries
+    on. Its approach phases command "open" at every step, so the fingers reopen and the episode goes on to the
+    grasp; the recorded actions are the executed ones (the close included). A demo buffer then holds "open"
+    in closed-on-nothing states that plain demos never visit, each followed by a success — the states where
+    the 15 000-step agents' gripper critic preferred "stay" (docs/rl.md, seventh round)."""
+
+    def __init__(self, task: str, rng: np.random.Generator, human_like: bool = False):
+        if task not in ("pick_place", "pick_insert"):
+            raise ValueError(f"EarlyCloseExpert is for the parallel-gripper tasks (pick_place, pick_insert), "
+                             f"not {task!r}")
+        self.expert = ScriptedExpert(task, human_like=human_like, rng=rng)
+        self.inject = bool(rng.random() < EARLY_CLOSE_SHARE)
+        self.start = int(rng.integers(*EARLY_CLOSE_START))
+        self.remaining = int(rng.integers(*EARLY_CLOSE_STEPS))
+        self.t = 0
+        self.injected = 0
+        """Close commands injected so far this episode."""
+
+    def act(self, env) -> np.ndarray:
+        a = self.expert.act(env)
+        if self.inject and self.remaining > 0 and self.t >= self.start and self._high_above_object(env):
+            a[-1] = GRIPPER_CLOSE
+            self.remaining -= 1
+            self.injected += 1
+        self.t += 1
+        return a
+
+    def _high_above_object(self, env) -> bool:
+        if self.injected == 0 and self.expert.phase != 0:  # only during the hover approach
+            return False
+        return bool(env.data.site_xpos[env.tcp_site][2] - env.scene_state().obj_pos[2] > EARLY_CLOSE_MIN_HEIGHT_M)
+
+
+def early_close_expert(env, task: str, rng: np.random.Generator, human_like: bool = False):
+    """``pretrain collect --expert-factory sim_node.expert:early_close_expert``: ``EarlyCloseExpert`` per episode."""
+    expert = EarlyCloseExpert(task, rng, human_like=human_like)
+    return lambda obs: expert.act(env)

@@ -143,6 +143,8 @@ def _make_node_class():
                 self.create_timer(REPUBLISH_S, self._on_republish)
             self.create_timer(1.0, self._publish_diagnostics)
             self._publish_observation(self._stamp(), new=True)
+            from simlauncher.realtime import freeze_startup_objects
+            self.gc_timer = freeze_startup_objects()  # MuJoCo model, renderer, rclpy: out of every full collection
             self.get_logger().info(f"sim_node ready: task={c.task} profile={self.env.profile.name} mode={c.mode} robot={c.robot}")
 
         # --- setup ---------------------------------------------------------------------------
@@ -299,7 +301,8 @@ def _make_node_class():
                   ("physics_diverged", str(self.diverged)),
                   ("ticks_missed", str(self.sched.missed if self.sched else 0)),
                   ("published_late", str(self.sched.late if self.sched else 0)),
-                  ("rejected_total", str(self.rejections.total))] + self.rejections.as_key_values()
+                  ("rejected_total", str(self.rejections.total))] + self.gc_timer.as_key_values() \
+                + self.rejections.as_key_values()
             st.values = [KeyValue(key=k, value=v) for k, v in kv]
             arr = DiagnosticArray(status=[st])
             arr.header.stamp = ns_to_stamp(self._stamp())

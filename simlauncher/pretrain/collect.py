@@ -130,6 +130,8 @@ def _collect_worker(args) -> tuple[list[str], int, int]:
         meta = {"source": cfg.source, "profile": cfg.profile}
         if cfg.action_noise > 0:
             meta["action_noise"] = cfg.action_noise
+        if cfg.expert_factory:
+            meta["expert_factory"] = cfg.expert_factory
         ep = run_episode(env, cfg.task, act, seed, meta, perturb=_noise(cfg, seed))
         if cfg.success_only and not ep.success:
             failed += 1
