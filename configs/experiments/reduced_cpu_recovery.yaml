@@ -2,7 +2,8 @@
 # with D_sim from `EarlyCloseExpert` — the scripted expert, but half of the 100 episodes close the gripper on
 # nothing high above the banana for 2-4 steps and then reopen — against the same agent with the plain expert
 # D_sim (group `control`: same BC, D_real, settings and seed). The BC policy is not retrained: only the RL
-# buffers change. One seed each (a 15 000-step run is ~50 min of one core here). Inputs:
+# buffers change. Recovery with 3 seeds, the control with seed 0 (a 15 000-step run is ~40 min of one core on an
+# idle machine; reduced_cpu_15k's SimLauncher seeds 0-2 are the older control). Inputs:
 # scripts/prep_task_inputs.sh pick_place expert, with the shipped BC (artifacts/pick_place/bc_policy.rec) copied
 # to $D/bc_sim/bc_policy.rec before its head-bc and rollouts steps (the current pipeline's own seed-0 BC
 # succeeds 0/20 in `real`: docs/results.md, "Recovery demos"), then
@@ -44,4 +45,4 @@ groups:
     methods: [simlauncher]
     variant: recovery
     inputs: {sim_demos: sim_demos_recovery}
-    seeds: [0]
+    seeds: [0, 1, 2]

@@ -9,6 +9,8 @@ mean over ``--every``..``--steps``, and the running success of the last 20 train
         --every 1000 --bc 20 --out docs/results/reduced_cpu_insert/evals_pooled.png
     .venv/bin/python docs/results/pool_seeds.py docs/results/reduced_cpu_15k docs/results/reduced_cpu_takeaway2 \\
         --task pick_place --steps 15000 --every 3000 --out docs/results/reduced_cpu_takeaway2/evals_takeaway2.png
+    .venv/bin/python docs/results/pool_seeds.py docs/results/reduced_cpu_recovery --task pick_place --steps 15000 \\
+        --every 3000 --bc 45 --windows 0:6000,7000:15000 --out docs/results/reduced_cpu_recovery/evals_recovery.png
 """
 import argparse
 from pathlib import Path
@@ -25,7 +27,8 @@ METHODS = {"simlauncher": "SimLauncher", "ibrl": "IBRL", "rlpd": "RLPD", "no_sim
            # suite variants (group `variant:`), run directories named method-variant
            "simlauncher-hybrid": "SimLauncher, hybrid D_sim", "simlauncher-human-dreal": "SimLauncher, human demos as D_real",
            "simlauncher-expert300": "SimLauncher, 300 expert demos as D_sim",
-           "rlpd-sim100": "RLPD, 100 sim demos", "rlpd-sim20": "RLPD, 20 sim demos"}
+           "rlpd-sim100": "RLPD, 100 sim demos", "rlpd-sim20": "RLPD, 20 sim demos",
+           "simlauncher-recovery": "SimLauncher, recovery D_sim"}
 
 
 def curve(path):
@@ -45,12 +48,13 @@ def _pm(values) -> str:
     return f"{v.mean():.0f} ± {v.std():.0f}" if len(v) > 1 else f"{v[0]:.0f}"
 
 
-def table_row(runs, curves, name: str, steps: int, every: int) -> str:
+def table_row(runs, curves, name: str, steps: int, every: int, windows=()) -> str:
     at = lambda step: [y[list(x).index(step)] for x, y in curves]
-    mean_round = [y[(x >= every) & (x <= steps)].mean() for x, y in curves]
+    mean_over = lambda lo, hi: [y[(x >= lo) & (x <= hi)].mean() for x, y in curves]
     running = [100 * read_csv(r / "episodes.csv")[-1]["success_rate"] for r in runs]
     seeds = ", ".join(r.name.removeprefix("seed") for r in runs)
-    cells = [_pm(at(s)) for s in range(0, steps + 1, every)] + [_pm(mean_round), _pm(running) + " %"]
+    cells = [_pm(at(s)) for s in range(0, steps + 1, every)] + [_pm(mean_over(every, steps))]
+    cells += [_pm(mean_over(lo, hi)) for lo, hi in windows] + [_pm(running) + " %"]
     return f"| {name} ({seeds}) | " + " | ".join(cells) + " |"
 
 
@@ -81,7 +85,10 @@ def main() -> None:
     ap.add_argument("--every", type=int, required=True, help="table columns every this many env steps")
     ap.add_argument("--bc", type=float, default=None, help="draw BC's success (%%) as a reference line")
     ap.add_argument("--out", type=Path, required=True, help="PNG to write")
+    ap.add_argument("--windows", default="", help="extra table columns: mean over each LO:HI env-step window, "
+                    "comma-separated (e.g. 0:6000,7000:15000)")
     args = ap.parse_args()
+    windows = [tuple(int(v) for v in w.split(":")) for w in args.windows.split(",") if w]
     runs_by_name = {name: runs for method, name in METHODS.items()
                     if (runs := complete_runs(args.results, args.task, method, args.steps))}
     if not runs_by_name:
@@ -89,7 +96,7 @@ def main() -> None:
     curves_by_name = {name: [curve(r / "evals.csv") for r in runs] for name, runs in runs_by_name.items()}
     plot(curves_by_name, args)
     for name, runs in runs_by_name.items():
-        print(table_row(runs, curves_by_name[name], name, args.steps, args.every))
+        print(table_row(runs, curves_by_name[name], name, args.steps, args.every, windows))
 
 
 if __name__ == "__main__":
