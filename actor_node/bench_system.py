@@ -22,6 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
+from sim_node.node import SimNodeConfig
+
 
 def _params(**kw) -> list[str]:
     out = ["--ros-args"]
@@ -200,8 +202,9 @@ def main(argv: list[str]) -> int:
     p.add_argument("--json", default="", help="also write the results here")
     p.add_argument("--components", action="store_true",
                    help="only time the actor's pieces in this process (weights codec, load, act, bag writes, GC)")
-    p.add_argument("--sim-publish-offset", type=float, default=0.03,
-                   help="sim_node publish_offset_s: observations of tick k go out at tick + this (s)")
+    p.add_argument("--sim-publish-offset", type=float, default=SimNodeConfig.publish_offset_s,
+                   help="sim_node publish_offset_s: observations of tick k go out at tick + this (s; default: "
+                        "the node's)")
     p.add_argument("--realtime", type=int, default=0,
                    help="SCHED_FIFO priority for the sim's and the actor's control threads (their realtime_priority "
                         "parameter; 0: normal scheduling)")

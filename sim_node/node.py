@@ -48,9 +48,10 @@ class SimNodeConfig:
     """Wall-clock mode: a command older than this is ignored and the robot holds its pose."""
     publish_segmentation: bool = True
     """Publish ground-truth foreground masks on camera/<cam>/segmentation_gt (rendered only while subscribed)."""
-    publish_offset_s: float = 0.03
+    publish_offset_s: float = 0.045
     """Wall-clock: publish each observation this long after its tick (> the step's worst case; the rest of the
-    period is left for tracker + actor to answer before the next tick)."""
+    period is left for tracker + actor to answer before the next tick). 45 ms: at 30 ms the step overran in
+    197-472 of 600 ticks on the 2-core VM with the learner training, at 45 ms in 2-3 (docs/bench/system.md)."""
     camera_jitter_pos_m: float = 0.0
     """Per-episode camera position randomisation half-range (m), for demo collection."""
     camera_jitter_deg: float = 0.0
