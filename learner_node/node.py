@@ -115,7 +115,7 @@ def _build_node():
             self.create_timer(0.1, self._pace_tick)
             self.create_timer(1.0, self._stats_tick)
             from simlauncher.realtime import freeze_startup_objects
-            self.gc_timer = freeze_startup_objects()  # torch, rclpy, buffers: never walked again by full collections
+            freeze_startup_objects()  # torch, rclpy, buffers: never walked again by full collections
             if lower_priority(self.cfg.nice):  # after the DDS and publisher threads exist: they keep theirs
                 log.info(f"training thread at niceness +{self.cfg.nice}: the control path preempts training")
             log.info("learner ready: " + ", ".join(f"{k}={v}" for k, v in self.service.stats().items() if k.startswith("buffer_")))

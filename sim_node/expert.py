@@ -229,14 +229,15 @@ class EarlyCloseExpert:
 
     def act(self, env) -> np.ndarray:
         a = self.expert.act(env)
-        if self.inject and self.remaining > 0 and self.t >= self.start and self._high_above_object(env):
+        if self.inject and self.remaining > 0 and self.t >= self.start and self._in_injection_window(env):
             a[-1] = GRIPPER_CLOSE
             self.remaining -= 1
             self.injected += 1
         self.t += 1
         return a
 
-    def _high_above_object(self, env) -> bool:
+    def _in_injection_window(self, env) -> bool:
+        """Starts only during the hover approach; continues while the TCP stays high above the object."""
         if self.injected == 0 and self.expert.phase != 0:  # only during the hover approach
             return False
         return bool(env.data.site_xpos[env.tcp_site][2] - env.scene_state().obj_pos[2] > EARLY_CLOSE_MIN_HEIGHT_M)

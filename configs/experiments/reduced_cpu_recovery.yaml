@@ -6,7 +6,7 @@
 # idle machine; reduced_cpu_15k's SimLauncher seeds 0-2 are the older control). Inputs:
 # scripts/prep_task_inputs.sh pick_place expert, with the shipped BC (artifacts/pick_place/bc_policy.rec) copied
 # to $D/bc_sim/bc_policy.rec before its head-bc and rollouts steps (the current pipeline's own seed-0 BC
-# succeeds 0/20 in `real`: docs/results.md, "Recovery demos"), then
+# succeeds 0/20 in `real`: docs/results.md, "Eleventh round"), then
 #   P=".venv/bin/python -m simlauncher.cli pretrain"; D=runs/exp/pick_place
 #   $P collect --out $D/states_recovery --task pick_place --source expert --expert-factory sim_node.expert:early_close_expert --episodes 100 --workers 1 --seed 0
 #   $P render $D/states_recovery --out $D/dsim_recovery --task pick_place --image-size 64 --workers 1

@@ -1,6 +1,7 @@
 #!/bin/bash
 # interleaved A/B of gc.freeze in sim_node + tracker; goal settings, 60 s windows
-cd /work/main
+# "before" tree first: mkdir -p /tmp/before && git archive 2d80cab | tar -x -C /tmp/before
+cd "$(git rev-parse --show-toplevel)"
 for i in 1 2 3 4; do
   for v in before after; do
     echo "== $v $i $(date +%T) load $(cut -d' ' -f1 /proc/loadavg)"

@@ -1,6 +1,6 @@
 #!/bin/bash
-# interleaved A/B of sim_node publish_offset_s 0.03 (default) vs 0.045; goal settings, 60 s windows
-cd /work/main
+# interleaved A/B of sim_node publish_offset_s 0.03 (the default until this A/B) vs 0.045 (the default after it); goal settings, 60 s windows
+cd "$(git rev-parse --show-toplevel)"
 for i in 1 2; do
   for off in 0.03 0.045; do
     echo "== $off $i $(date +%T) load $(cut -d' ' -f1 /proc/loadavg)"
