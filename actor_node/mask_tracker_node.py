@@ -139,25 +139,21 @@ def main(args=None) -> int:
         print(help_text(MaskTrackerConfig, "simlauncher-mask-tracker", SUMMARY))
         return 0
     import rclpy
-    from rclpy.executors import ExternalShutdownException
 
     from actor_node.mask_tracker.backends import BackendUnavailable
+    from msgs_py.ros_context import ros_context
 
-    # rclpy.init() of the Jazzy wheels returns None (no context manager), so shut down explicitly.
-    rclpy.init(args=argv)
-    node = None
-    try:
-        node = _build_node()()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except (ValueError, BackendUnavailable) as exc:  # bad configuration / missing sam2: say what and stop
-        print(f"simlauncher-mask-tracker: {exc}", file=sys.stderr)
-        return 2
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+    with ros_context(argv):
+        node = None
+        try:
+            node = _build_node()()
+            rclpy.spin(node)
+        except (ValueError, BackendUnavailable) as exc:  # bad configuration / missing sam2: say what and stop
+            print(f"simlauncher-mask-tracker: {exc}", file=sys.stderr)
+            return 2
+        finally:
+            if node is not None:
+                node.destroy_node()
     return 0
 
 

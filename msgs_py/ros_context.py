@@ -22,6 +22,12 @@ def ros_context(args=None) -> Iterator[None]:
         yield
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except Exception:
+        # Ctrl-C can land in a finalizer (e.g. a Future's __del__), where Python ignores the KeyboardInterrupt;
+        # rclpy's SIGINT handler has shut the context down all the same, so spin then fails with "context is
+        # not valid". After a shutdown that is the shutdown, not an error; before one, it is.
+        if rclpy.ok():
+            raise
     finally:
         rclpy.try_shutdown()
 
