@@ -21,6 +21,7 @@ from simlauncher.rl.config import AgentConfig
 from simlauncher.task_spec import GRIPPER_JOINT, GRIPPER_MAX_WIDTH, GRIPPER_OPEN_FRACTION, TaskSpec
 
 BATCH_KEYS = ("state", "action", "reward", "terminated", "next_state")
+OPTIONAL_BATCH_KEYS = ("truncated", "mc_return")
 
 
 def _polyak(target: torch.nn.Module, online: torch.nn.Module, tau: float) -> None:
@@ -37,7 +38,7 @@ def _to_tensors(batch: dict) -> dict[str, torch.Tensor]:
     missing = [k for k in BATCH_KEYS if k not in batch]
     if missing:
         raise KeyError(f"minibatch lacks {missing}; expected keys {BATCH_KEYS}")
-    keys = BATCH_KEYS + (("mc_return",) if "mc_return" in batch else ())
+    keys = BATCH_KEYS + tuple(k for k in OPTIONAL_BATCH_KEYS if k in batch)
     return {k: torch.as_tensor(np.asarray(batch[k]), dtype=torch.float32) for k in keys}
 
 
@@ -122,7 +123,7 @@ class Agent:
         idx = targets.sample_subset(self.cfg.num_critics, self.cfg.target_subset, self.gen)
         with torch.no_grad():
             v, bc_win = self.next_value(tb["next_state"], idx)
-            y = self._bounded(targets.td_target(tb["reward"], tb["terminated"], self.cfg.gamma, v), tb)
+            y = self._bounded(targets.td_target(tb["reward"], self._done(tb), self.cfg.gamma, v), tb)
         q = self.critic(tb["state"], tb["action"][:, : self.ac])
         td_loss = F.mse_loss(q, y.unsqueeze(0).expand_as(q))
         loss = td_loss * self.cfg.num_critics  # the sum of the critics' own losses: each learns at lr
@@ -179,7 +180,7 @@ class Agent:
             if self.cfg.bootstrap_proposal and self.bc is not None:
                 bc_idx = gripper_index(self.bc.act_tensor(tb["next_state"])[:, self.ac])
             v = targets.gripper_next_value(self.grip(tb["next_state"]), self.grip_target(tb["next_state"]), bc_idx)
-            y = self._bounded(targets.td_target(reward, tb["terminated"], self.cfg.gamma, v), tb)
+            y = self._bounded(targets.td_target(reward, self._done(tb), self.cfg.gamma, v), tb)
         q_all = self.grip(tb["state"])  # [E, B, 3]
         q = q_all.gather(2, a_idx.view(1, -1, 1).expand(q_all.shape[0], -1, 1)).squeeze(-1)
         td_loss = F.mse_loss(q, y.unsqueeze(0).expand_as(q))
@@ -194,6 +195,14 @@ class Agent:
         self.grip_opt.step()
         _polyak(self.grip_target, self.grip, self.cfg.tau)
         return {"grip_loss": td_loss.item(), "grip_q_mean": q.mean().item(), **extra}
+
+    def _done(self, tb: dict[str, torch.Tensor]) -> torch.Tensor:
+        """Rows whose TD target does not bootstrap: terminated, and truncated too with ``time_limit_is_failure``."""
+        if not self.cfg.time_limit_is_failure:
+            return tb["terminated"]
+        if "truncated" not in tb:
+            raise KeyError("time_limit_is_failure needs 'truncated' in the minibatch (ReplayBuffer rows carry it)")
+        return torch.maximum(tb["terminated"], tb["truncated"])
 
     def _bounded(self, y: torch.Tensor, tb: dict[str, torch.Tensor]) -> torch.Tensor:
         """max(y, G_MC) where the row's episode return-to-go is known (``mc_lower_bound``), else y."""

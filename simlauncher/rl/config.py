@@ -116,6 +116,13 @@ class AgentConfig:
     Q(s, a) > Q(s, a_π) (ensemble mean, one sample a_π ~ π), so the actor only moves towards actions that
     were taken (demos, real rollouts, R) and scored better than its own — it never follows the critic's
     extrapolation off the data, the mechanism that broke the 'sac' actor in docs/rl.md "Fourth round"."""
+    time_limit_is_failure: bool = False
+    """Treat a truncated row (the episode hit its time limit, or the sim diverged) as the end of the task: no
+    bootstrap from s', as HIL-SERL's FrankaEnv does (``done`` at ``max_episode_length``). False: bootstrap
+    through time limits (the infinite-horizon reading, Pardo et al. 2018). Why it matters here: with sparse
+    rewards, bootstrapping through the timeout of a failed episode never grounds its value, so a gripper
+    state that only ends in failures (closed on nothing) keeps the value its neighbours have, and "stay now,
+    open later" costs only one factor γ (docs/rl.md, "Tenth round")."""
     mc_lower_bound: bool = True
     """Lower-bound TD targets by the row's Monte-Carlo return-to-go where its episode terminated (demo bags,
     ended online episodes): y = max(r + γ v(s'), G). See targets.mc_lower_bound."""

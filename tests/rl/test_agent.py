@@ -174,3 +174,30 @@ def test_toggle_grasp_penalty_needs_the_finger_width_in_the_proprio():
     with pytest.raises(ValueError, match="panda_finger_width"):
         Agent(AgentConfig(num_critics=2, critic_hidden=(16,), actor_hidden=(16,), gripper_hidden=(16,),
                           grasp_penalty_on="toggle", bootstrap_proposal=False), toy_task(gripper=True), 3)
+
+
+@pytest.mark.parametrize("time_limit_is_failure", [False, True])
+def test_a_time_limit_ends_the_task_only_when_configured(time_limit_is_failure):
+    """Every row truncated, zero reward: with ``time_limit_is_failure`` the target is the reward alone (a failed
+    trial's timeout is grounded at 0); without it the critics bootstrap from s' (γ·v ≠ 0). The gripper critic's
+    target takes the same done mask (``Agent._done``)."""
+    task = get_task("pick_place")
+    cfg, _ = method_config("simlauncher", task, **SMALL, time_limit_is_failure=time_limit_is_failure,
+                           mc_lower_bound=False, grasp_penalty=0.0)
+    agent = Agent(cfg, task, 12, BCPolicy(BCHead(12, task, (16,))))
+    batch = _batch(12, 4) | dict(reward=np.zeros(16, np.float32), terminated=np.zeros(16, bool),
+                                 truncated=np.ones(16, bool))
+    tb = {k: torch.as_tensor(np.asarray(v), dtype=torch.float32) for k, v in batch.items()}
+    m = agent._critic_step(tb)
+    assert (m["target_mean"] == 0.0) == time_limit_is_failure
+    assert bool(agent._done(tb).all()) == time_limit_is_failure
+
+
+def test_time_limit_is_failure_needs_the_truncated_column():
+    task = get_task("pick_place")
+    cfg, _ = method_config("simlauncher", task, **SMALL, time_limit_is_failure=True)
+    agent = Agent(cfg, task, 12, BCPolicy(BCHead(12, task, (16,))))
+    batch = _batch(12, 4)
+    del batch["truncated"]
+    with pytest.raises(KeyError, match="truncated"):
+        agent.update([batch])
