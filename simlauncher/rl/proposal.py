@@ -95,7 +95,8 @@ class ActionProposal:
                                   np.full(2, np.nan), beta)
         a_rl, q = self.agent.act_and_score(s, a_bc, deterministic)
         q = q.double().numpy()
-        probs = proposal_probs(q, math.inf if deterministic else beta)
+        margin = np.array([self.agent.cfg.proposal_margin, 0.0])  # the RL action must beat a_bc by this much
+        probs = proposal_probs(q - margin, math.inf if deterministic else beta)
         k = int(self.rng.random() >= probs[0])
         chosen = (a_rl if k == 0 else a_bc)[0].numpy().astype(np.float32)
         return ProposalResult(chosen, SOURCES[k], probs, q, beta)

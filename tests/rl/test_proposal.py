@@ -117,3 +117,22 @@ def test_train_cli_help_lists_options(capsys):
         train_cli.main(["--help"])
     out = capsys.readouterr().out
     assert e.value.code == 0 and "--sim-demos" in out and "--bc" in out and "--method" in out
+
+
+def test_a_margin_hands_near_ties_to_the_bc_action_and_keeps_clear_wins_for_rl():
+    """``proposal_margin``: the RL action is taken only where it beats a_bc by more than the margin."""
+    task = toy_task(gripper=True)
+    bc = BCPolicy(BCHead(3, task, hidden=(16,)))
+    s = np.array([0.3, -0.2, 0.0], dtype=np.float32)
+    picks = {}
+    for margin in (0.0, 10.0, -10.0):
+        agent = Agent(AgentConfig(num_critics=4, critic_hidden=(16,), actor_hidden=(16,), gripper_hidden=(16,),
+                                  proposal_margin=margin), task, 3, bc, seed=0)
+        agent.num_updates = 1
+        prop = ActionProposal(agent, bc, BetaSchedule(BetaConfig(beta0=50.0, anneal_steps=100)), seed=0)
+        res = prop.propose(s, env_step=0, deterministic=True)
+        picks[margin] = (res.source, res.q)
+    q = picks[0.0][1]
+    assert picks[0.0][0] == ("rl" if q[0] >= q[1] else "bc")  # 0: plain argmax, IBRL's rule
+    assert picks[10.0][0] == "bc" and picks[-10.0][0] == "rl"  # |Q| ≪ 10 for an untrained critic
+    assert np.array_equal(picks[10.0][1], q)  # the reported Q values are the critics', not shifted

@@ -1,10 +1,12 @@
-"""Evaluation trials of trained agents under each proposal scoring rule (`proposal_q`), issue #9 seventh round.
+"""Evaluation trials of trained agents under each proposal scoring rule (`proposal_q`, `proposal_margin`), issue #9
+seventh and thirteenth rounds.
 
     MUJOCO_GL=egl .venv/bin/python docs/results/probes/proposal_rule.py RUN [RUN ...] [--rules min min_advantage]
-        [--trials 20] [--scene-base 12345] [--json F]
+        [--margins 0 0.02] [--trials 20] [--scene-base 12345] [--json F]
 
 Loads each run's latest checkpoint and runs its evaluation trials (deterministic acting, proposal argmax) once per
-rule, changing nothing but ``AgentConfig.proposal_q`` — the weights are the checkpoint's. ``--scene-base`` picks
+rule and margin, changing nothing but ``AgentConfig.proposal_q`` and ``proposal_margin`` — the weights are the
+checkpoint's. ``--scene-base`` picks
 the scenes (``simlauncher.rl.evaluation.eval_scene_seed``): 12345 are the runs' own evaluation scenes; another base
 gives scenes no run was evaluated on. Prints successes per run and rule.
 """
@@ -22,6 +24,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("runs", nargs="+", help="training run directories (with latest.json)")
     ap.add_argument("--rules", nargs="+", default=["min", "min_advantage"], help="proposal_q values to compare")
+    ap.add_argument("--margins", nargs="+", type=float, default=[0.0], help="proposal_margin values to compare")
     ap.add_argument("--trials", type=int, default=20, help="evaluation trials per run and rule")
     ap.add_argument("--scene-base", type=int, default=12345, help="base seed of the scenes (12345: the runs' own)")
     ap.add_argument("--json", help="write the results to this file")
@@ -30,11 +33,12 @@ def main() -> None:
     for path in args.runs:
         run = load_checkpointed_run(path)
         env = run.env_factory(args.scene_base)
-        for rule in args.rules:
-            run.agent.cfg = replace(run.agent.cfg, proposal_q=rule)
+        for rule, margin in ((r, m) for r in args.rules for m in args.margins):
+            run.agent.cfg = replace(run.agent.cfg, proposal_q=rule, proposal_margin=margin)
             res = run_trials(env, run.eval_act, args.trials, base=args.scene_base)
-            rows.append({"run": path, "env_step": run.env_step, "rule": rule, "scene_base": args.scene_base, **res})
-            print(f"{path} @ {run.env_step}: {rule}: {res['successes']}/{args.trials} "
+            rows.append({"run": path, "env_step": run.env_step, "rule": rule, "margin": margin,
+                         "scene_base": args.scene_base, **res})
+            print(f"{path} @ {run.env_step}: {rule}, margin {margin}: {res['successes']}/{args.trials} "
                   f"(mean length {res['mean_length']:.1f})", flush=True)
         if hasattr(env, "close"):
             env.close()
