@@ -1,0 +1,22 @@
+#!/bin/bash
+# Fourteenth round (issue 9): choose the launch policy by its D_real yield in `real`, then finish its D_real.
+#   docs/results/probes/launch_selection.sh OUT BC [BC ...]
+# Each candidate sim-BC runs 10 selection rollouts (rollout scenes 777 * 1 000 003 + k, never the evaluation
+# scenes 12345 ...), successes kept as D_real bags in OUT/sel_<i>; the candidate with the most successes then
+# continues to 20 successes (at most 40 attempts in all). Every rollout is robot time and is counted as such.
+set -euo pipefail
+cd "$(dirname "$0")/../../.."   # the repository root
+export MUJOCO_GL=egl OMP_NUM_THREADS=1
+OUT=${1:?output directory}; shift
+P=".venv/bin/python -m simlauncher.cli experiment rollouts --task pick_place --successes 20"
+best=""; best_n=-1; i=0
+for bc in "$@"; do
+  $P --bc "$bc" --out "$OUT/sel_$i" --max-attempts 10 > "$OUT/sel_$i.json"
+  n=$(.venv/bin/python -c "import json,sys; print(json.load(open(sys.argv[1]))['successes'])" "$OUT/sel_$i.json")
+  echo "candidate $i ($bc): $n of 10"
+  if [ "$n" -gt "$best_n" ]; then best=$i; best_n=$n; fi
+  i=$((i + 1))
+done
+echo "chosen: candidate $best; collecting its D_real to 20 successes in $OUT/sel_$best"
+$P --bc "$(eval echo \${$((best + 1))})" --out "$OUT/sel_$best" --max-attempts 40 > "$OUT/sel_$best.final.json"
+cat "$OUT/sel_$best.final.json"
