@@ -1,0 +1,45 @@
+"""Evaluation success against env steps for probe runs (one line per CSV), issue #9 probes.
+
+    .venv/bin/python docs/results/probes/plot_probe_evals.py LABEL=RUN.evals.csv [...] --out F.png [--bc 95 --bc-label ...]
+
+Each argument is a label and an ``evals.csv`` written by ``simlauncher train --eval-every`` (or its copy under
+docs/results/probes/). ``--bc`` draws the launch policy's own success on the same scenes as a dashed line.
+"""
+import argparse
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+
+from simlauncher.rl.train_log import read_csv
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("runs", nargs="+", metavar="LABEL=CSV", help="a label and an evals.csv")
+    ap.add_argument("--out", required=True, help="PNG to write")
+    ap.add_argument("--bc", type=float, action="append", default=[], help="a BC success rate in %% (repeatable)")
+    ap.add_argument("--bc-label", action="append", default=[], help="label of each --bc line")
+    ap.add_argument("--title", default="evaluation success (20 trials)", help="plot title")
+    args = ap.parse_args()
+    fig, ax = plt.subplots(figsize=(8, 5.5))
+    for item in args.runs:
+        label, _, path = item.partition("=")
+        if not path:
+            raise SystemExit(f"expected LABEL=CSV, got {item!r}")
+        rows = read_csv(path)
+        ax.plot([int(r["env_step"]) for r in rows], [100 * float(r["success_rate"]) for r in rows], marker="o",
+                ms=3, label=label)
+    for i, bc in enumerate(args.bc):
+        ax.axhline(bc, ls="--", lw=1, color=f"C{7 + i % 3}",
+                   label=args.bc_label[i] if i < len(args.bc_label) else f"BC alone ({bc:.0f} %)")
+    ax.set(xlabel="env steps (10 Hz)", ylabel="success %", ylim=(0, 102), title=args.title)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2)  # below: the lines fill the axes
+    fig.tight_layout()
+    fig.savefig(args.out, dpi=110)
+    print(f"wrote {args.out}")
+
+
+if __name__ == "__main__":
+    main()
