@@ -90,8 +90,8 @@ class AgentConfig:
     (a_rl scored by its smallest advantage over a_bc across the ensemble: the RL action replaces the BC action
     only where every critic prefers it; Agent._score)."""
     proposal_margin: float = 0.0
-    """The RL action is proposed only by how much its score exceeds the BC action's beyond this margin: the
-    softmax (and the argmax of deterministic acting) sees Q(s, a_rl) − margin against Q(s, a_bc). 0: IBRL's
+    """How much the RL action's score must exceed the BC action's before it counts as better: the softmax
+    (and the argmax of deterministic acting) sees Q(s, a_rl) − margin against Q(s, a_bc). 0: IBRL's
     rule. Why: a gripper command's value gap is often one discount step (≈ (1 − γ)·Q ≈ 0.01), below the
     critics' error, so near-ties went to the critic's noise and closed the gripper early (docs/rl.md,
     "Tenth round"). Not applied to the bootstrap proposal (the TD target keeps the max)."""

@@ -4,7 +4,7 @@ import pytest
 import torch
 
 from simlauncher.nn.heads import BCHead, BCPolicy
-from simlauncher.rl.agent import Agent
+from simlauncher.rl.agent import Agent, _to_tensors
 from simlauncher.rl.arrays import load_npz, save_npz_atomic
 from simlauncher.rl.config import AgentConfig
 from simlauncher.rl.methods import METHODS, method_config
@@ -187,7 +187,7 @@ def test_a_time_limit_ends_the_task_only_when_configured(time_limit_is_failure):
     agent = Agent(cfg, task, 12, BCPolicy(BCHead(12, task, (16,))))
     batch = _batch(12, 4) | dict(reward=np.zeros(16, np.float32), terminated=np.zeros(16, bool),
                                  truncated=np.ones(16, bool))
-    tb = {k: torch.as_tensor(np.asarray(v), dtype=torch.float32) for k, v in batch.items()}
+    tb = _to_tensors(batch)
     m = agent._critic_step(tb)
     assert (m["target_mean"] == 0.0) == time_limit_is_failure
     assert bool(agent._done(tb).all()) == time_limit_is_failure

@@ -9,8 +9,8 @@ cd "$(dirname "$0")/../../.."   # the repository root
 export MUJOCO_GL=egl OMP_NUM_THREADS=1
 OUT=${1:?output directory}; shift
 P=".venv/bin/python -m simlauncher.cli experiment rollouts --task pick_place --successes 20"
-best=""; best_n=-1; i=0
-for bc in "$@"; do
+candidates=("$@"); best=""; best_n=-1; i=0
+for bc in "${candidates[@]}"; do
   $P --bc "$bc" --out "$OUT/sel_$i" --max-attempts 10 > "$OUT/sel_$i.json"
   n=$(.venv/bin/python -c "import json,sys; print(json.load(open(sys.argv[1]))['successes'])" "$OUT/sel_$i.json")
   echo "candidate $i ($bc): $n of 10"
@@ -18,5 +18,5 @@ for bc in "$@"; do
   i=$((i + 1))
 done
 echo "chosen: candidate $best; collecting its D_real to 20 successes in $OUT/sel_$best"
-$P --bc "$(eval echo \${$((best + 1))})" --out "$OUT/sel_$best" --max-attempts 40 > "$OUT/sel_$best.final.json"
+$P --bc "${candidates[$best]}" --out "$OUT/sel_$best" --max-attempts 40 > "$OUT/sel_$best.final.json"
 cat "$OUT/sel_$best.final.json"
