@@ -1,6 +1,6 @@
 #!/bin/bash
 # Fourteenth round (issue 9): choose the launch policy by its D_real yield in `real`, then finish its D_real.
-#   docs/results/probes/launch_selection.sh OUT BC [BC ...]
+#   [TASK=pick_place] [IMAGE_SIZE=64] docs/results/probes/launch_selection.sh OUT BC [BC ...]
 # Each candidate sim-BC runs 10 selection rollouts (rollout scenes 777 * 1 000 003 + k, never the evaluation
 # scenes 12345 ...), successes kept as D_real bags in OUT/sel_<i>; the candidate with the most successes then
 # continues to 20 successes (at most 40 attempts in all). Every rollout is robot time and is counted as such.
@@ -8,7 +8,7 @@ set -euo pipefail
 cd "$(dirname "$0")/../../.."   # the repository root
 export MUJOCO_GL=egl OMP_NUM_THREADS=1
 OUT=${1:?output directory}; shift
-P=".venv/bin/python -m simlauncher.cli experiment rollouts --task pick_place --successes 20"
+P=".venv/bin/python -m simlauncher.cli experiment rollouts --task ${TASK:-pick_place} --image-size ${IMAGE_SIZE:-64} --successes 20"
 candidates=("$@"); best=""; best_n=-1; i=0
 for bc in "${candidates[@]}"; do
   $P --bc "$bc" --out "$OUT/sel_$i" --max-attempts 10 > "$OUT/sel_$i.json"

@@ -1,0 +1,39 @@
+"""One markdown table row per probe run, from its evals.csv and episodes.csv (issue #9 probe tables).
+
+    .venv/bin/python docs/results/probes/eval_table_row.py LABEL=RUN_DIR [...] [--from-step 3000]
+
+Columns: the evaluations in %, their mean from ``--from-step`` on, the last evaluation, the first step at 100 %,
+and the training episodes' successes. A run that has not reached its last step says where it stopped.
+"""
+import argparse
+
+from simlauncher.rl.train_log import read_csv
+
+
+def table_row(label: str, run_dir: str, from_step: int) -> str:
+    evals = {int(r["env_step"]): float(r["success_rate"]) for r in read_csv(f"{run_dir}/evals.csv")}
+    steps = sorted(evals)
+    window = [evals[k] for k in steps if k >= from_step]
+    mean = f"{100 * sum(window) / len(window):.1f} % ({from_step}–{steps[-1]})" if window else "–"
+    first = next((str(k) for k in steps if evals[k] >= 1.0), "never")
+    episodes = read_csv(f"{run_dir}/episodes.csv")
+    wins = sum(int(float(e["success"])) for e in episodes)
+    share = f"{wins} of {len(episodes)} ({100 * wins / max(1, len(episodes)):.0f} %)"
+    row = " ".join(str(round(100 * evals[k])) for k in steps)
+    return f"| {label} | {row} | {mean} | {round(100 * evals[steps[-1]])} % at {steps[-1]} | {first} | {share} |"
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("runs", nargs="+", metavar="LABEL=RUN_DIR", help="a label and a `simlauncher train --out` dir")
+    ap.add_argument("--from-step", type=int, default=3000, help="first env step of the averaged window")
+    args = ap.parse_args()
+    for item in args.runs:
+        label, _, path = item.partition("=")
+        if not path:
+            raise SystemExit(f"expected LABEL=RUN_DIR, got {item!r}")
+        print(table_row(label, path, args.from_step))
+
+
+if __name__ == "__main__":
+    main()
