@@ -3,7 +3,7 @@
 #   [TASK=pick_place] [IMAGE_SIZE=64] docs/results/probes/launch_selection.sh OUT BC [BC ...]
 # Each candidate sim-BC runs 10 selection rollouts (rollout scenes 777 * 1 000 003 + k, never the evaluation
 # scenes 12345 ...), successes kept as D_real bags in OUT/sel_<i>; the candidate with the most successes then
-# continues to 20 successes (at most 40 attempts in all). Every rollout is robot time and is counted as such.
+# continues to 20 successes (at most MAX_ATTEMPTS attempts in all, default 40). Every rollout is robot time and is counted as such.
 # SELECT_ONLY=1 stops after the selection rollouts (to roll out candidates while others still train).
 set -euo pipefail
 cd "$(dirname "$0")/../../.."   # the repository root
@@ -21,5 +21,5 @@ for bc in "${candidates[@]}"; do
 done
 [ -n "${SELECT_ONLY:-}" ] && exit 0
 echo "chosen: candidate $best; collecting its D_real to 20 successes in $OUT/sel_$best"
-$P --bc "${candidates[$best]}" --out "$OUT/sel_$best" --max-attempts 40 > "$OUT/sel_$best.final.json"
+$P --bc "${candidates[$best]}" --out "$OUT/sel_$best" --max-attempts ${MAX_ATTEMPTS:-40} > "$OUT/sel_$best.final.json"
 cat "$OUT/sel_$best.final.json"
