@@ -8,6 +8,8 @@ from pathlib import Path
 COLUMNS = ("episode", "env_step", "success", "length", "success_rate", "mean_length", "bc_frac",
            "updates", "critic_loss", "q_mean", "alpha")
 EVAL_COLUMNS = ("env_step", "updates", "trials", "successes", "success_rate", "mean_length")
+# Counts in both CSVs: read back as ints, so a resumed run rewrites them as it first wrote them ("1000", not "1000.0").
+INT_COLUMNS = frozenset({"episode", "env_step", "success", "length", "updates", "trials", "successes"})
 
 
 def write_csv_atomic(path: Path, columns, rows: list[dict]) -> Path:
@@ -23,10 +25,17 @@ def write_csv_atomic(path: Path, columns, rows: list[dict]) -> Path:
     return path
 
 
+def _cell(column: str, text: str | None):
+    if text in ("", None):
+        return text
+    x = float(text)
+    return int(x) if column in INT_COLUMNS and x.is_integer() else x
+
+
 def read_csv(path: Path) -> list[dict]:
-    """Rows of a CSV written by this module, numbers as floats."""
+    """Rows of a CSV written by this module: counts (``INT_COLUMNS``) as ints, other numbers as floats."""
     with open(path, newline="") as f:
-        return [{k: (float(v) if v not in ("", None) else v) for k, v in r.items()} for r in csv.DictReader(f)]
+        return [{k: _cell(k, v) for k, v in r.items()} for r in csv.DictReader(f)]
 
 
 class EpisodeLog:

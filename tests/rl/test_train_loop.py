@@ -115,3 +115,19 @@ def test_resumed_run_keeps_the_evaluations_up_to_its_checkpoint(inputs, tmp_path
     cfg = _eval_cfg(inputs, tmp_path, "resume", steps=20, eval_every=10, eval_trials=1)
     assert [e["env_step"] for e in run_training(cfg, _env_factory).evals] == [0, 10, 20]
     assert [e["env_step"] for e in run_training(replace(cfg, steps=30), _env_factory).evals] == [0, 10, 20, 30]
+
+
+def test_resumed_run_rewrites_its_earlier_rows_as_first_written(inputs, tmp_path):
+    from dataclasses import replace
+
+    cfg = _eval_cfg(inputs, tmp_path, "rewrite", steps=24, eval_every=12, eval_trials=1, checkpoint_every=12)
+    run_training(cfg, _env_factory)
+    out = tmp_path / "rewrite"
+    before = {name: (out / name).read_text().splitlines() for name in ("episodes.csv", "evals.csv")}
+    run_training(replace(cfg, steps=36), _env_factory)
+    for name, lines in before.items():
+        after = (out / name).read_text().splitlines()
+        assert after[: len(lines)] == lines, name  # counts stay "12", not "12.0"
+        assert len(after) > len(lines)
+    first = EpisodeLog.read_csv(out / "episodes.csv")[0]
+    assert isinstance(first["env_step"], int) and isinstance(first["success_rate"], float)
