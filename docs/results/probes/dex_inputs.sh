@@ -1,5 +1,5 @@
 #!/bin/bash
-# Fifteenth round (issue 9): rebuild dex_grasp's RL inputs (the fourth round's recipe) with BC seeds as launch
+# Sixteenth round (issue 9): rebuild dex_grasp's RL inputs (the fourth round's recipe) with BC seeds as launch
 # candidates. Every stage resumes.   docs/results/probes/dex_inputs.sh [stage ...]   stages: state demos bc_S
 set -euo pipefail
 cd "$(dirname "$0")/../../.."   # the repository root
