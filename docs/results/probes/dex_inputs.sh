@@ -11,9 +11,10 @@ for stage in "$@"; do case $stage in
     $P pretrain eval --policy $S --kind state --task dex_grasp --profile twin --episodes 50 ;;
   demos)   # D_sim (100 state-policy episodes at 64²) and the 20 stand-in human demos (scripts/prep_task_inputs.sh)
     ONLY=demos scripts/prep_task_inputs.sh dex_grasp $S ;;
-  bc_*)    # the launch candidates: BC seeds on the same D_sim, the fourth round's recipe (1500 steps)
+  bc_*)    # the launch candidates: BC seeds on the same D_sim, the fourth round's recipe run to 3000 steps (the
+           # learning rate is constant, so each run's 1500-step checkpoint is the fourth round's 1500-step recipe)
     s=${stage#bc_}
-    $P pretrain bc $D/dsim --task dex_grasp --run-dir $D/bc_sim_s$s --steps 1500 --batch-size 32 --seed $s --checkpoint-every 250 ;;
+    $P pretrain bc $D/dsim --task dex_grasp --run-dir $D/bc_sim_s$s --steps 3000 --batch-size 32 --seed $s --checkpoint-every 250 ;;
   *) echo "unknown stage $stage (state, demos, bc_S)" >&2; exit 2 ;;
 esac; done
 echo INPUTS_DONE "$@"

@@ -1,7 +1,7 @@
 #!/bin/bash
 # Sixteenth round (issue 9): the fourteenth round's launch selection on dex_grasp. After
 #   docs/results/probes/dex_inputs.sh state demos bc_0 bc_1 bc_2 bc_3
-# export the eight launch candidates (BC seeds 0..3 at 1000 and 1500 steps), run the selection in `real`, collect the
+# export the eight launch candidates (BC seeds 0..3 at 1500 and 3000 steps), run the selection in `real`, collect the
 # chosen candidate's D_real, fit IBRL's human-demo BC head on the chosen encoder, and start the two 15 000-step RL
 # runs (SimLauncher and IBRL, proposal margin 0.02), one core each.
 #   docs/results/probes/dex_round16.sh            (every step resumes: finished outputs are kept)
@@ -11,8 +11,8 @@ export MUJOCO_GL=egl OMP_NUM_THREADS=1
 D=runs/exp/dex_grasp; C=$D/cands; S=runs/exp/dex_grasp_sel; mkdir -p $C $S
 cands=()
 for s in 0 1 2 3; do
-  [ -s $C/s${s}_1000.rec ] || .venv/bin/python docs/results/table2/export_ckpt.py $D/bc_sim_s$s 1000 $C/s${s}_1000.rec
-  cands+=($C/s${s}_1000.rec $D/bc_sim_s$s/bc_policy.rec)
+  [ -s $C/s${s}_1500.rec ] || .venv/bin/python docs/results/table2/export_ckpt.py $D/bc_sim_s$s 1500 $C/s${s}_1500.rec
+  cands+=($C/s${s}_1500.rec $D/bc_sim_s$s/bc_policy.rec)
 done
 TASK=dex_grasp IMAGE_SIZE=64 MAX_ATTEMPTS=${MAX_ATTEMPTS:-64} docs/results/probes/launch_selection.sh $S "${cands[@]}" \
   | tee $S/selection.log
