@@ -3,7 +3,7 @@
 #   docs/results/probes/dex_inputs.sh state demos bc_0 bc_1 bc_2 bc_3
 # export the eight launch candidates (BC seeds 0..3 at 1500 and 3000 steps), run the selection in `real`, collect the
 # chosen candidate's D_real, fit IBRL's human-demo BC head on the chosen encoder, and start the two 15 000-step RL
-# runs (SimLauncher and IBRL, proposal margin 0.02), one core each.
+# runs (SimLauncher and IBRL, proposal margin 0.02), one core each (launch_round.sh).
 #   docs/results/probes/dex_round16.sh            (every step resumes: finished outputs are kept)
 set -euo pipefail
 cd "$(dirname "$0")/../../.."   # the repository root
@@ -14,16 +14,6 @@ for s in 0 1 2 3; do
   [ -s $C/s${s}_1500.rec ] || .venv/bin/python docs/results/table2/export_ckpt.py $D/bc_sim_s$s 1500 $C/s${s}_1500.rec
   cands+=($C/s${s}_1500.rec $D/bc_sim_s$s/bc_policy.rec)
 done
-TASK=dex_grasp IMAGE_SIZE=64 MAX_ATTEMPTS=${MAX_ATTEMPTS:-64} docs/results/probes/launch_selection.sh $S "${cands[@]}" \
-  | tee $S/selection.log
-best=$(sed -n 's/^chosen: candidate \([0-9]*\).*/\1/p' $S/selection.log); bc=${cands[$best]}
-echo "launch BC: $bc (candidate $best)"
-[ -s $S/bc_human.rec ] || .venv/bin/python -m simlauncher.cli experiment head-bc $D/human0 --task dex_grasp \
-  --encoder $bc --out $S/bc_human.rec --steps 3000
-[ -n "${NO_RL:-}" ] && exit 0
-R="env OUT=runs/probe16 TASK=dex_grasp SIM=$D/dsim SEED=${SEED:-0} STEPS=${STEPS:-15000}"
-M="--agent proposal_margin=0.02 --eval-every 1000"
-$R BC=$bc REAL="$S/sel_$best/*" docs/results/probes/warm_probe_run.sh sl_dex_margin002 $M &
-$R METHOD=ibrl BC=$S/bc_human.rec REAL="$D/human0/*" docs/results/probes/warm_probe_run.sh ibrl_dex_margin002 $M &
-wait
+TASK=dex_grasp IMAGE_SIZE=64 SIM=$D/dsim HUMAN=$D/human0 OUT=runs/probe16 TAG=dex \
+  docs/results/probes/launch_round.sh $S "${cands[@]}"
 echo ROUND16_DONE

@@ -1,7 +1,7 @@
 #!/bin/bash
 # Fifteenth round (issue 9), after insert_inputs.sh (dsim human bc6_0 bc_1): export the eight launch candidates,
 # run the launch selection in `real`, collect the chosen candidate's D_real, fit IBRL's human-demo BC head on the
-# chosen encoder, and start the two 15 000-step RL runs (SimLauncher and IBRL, proposal margin 0.02), one core each.
+# chosen encoder, and start the two 15 000-step RL runs (SimLauncher and IBRL, proposal margin 0.02), one core each (launch_round.sh).
 #   docs/results/probes/insert_round15.sh            (every step resumes: finished outputs are kept)
 set -euo pipefail
 cd "$(dirname "$0")/../../.."   # the repository root
@@ -14,15 +14,6 @@ export_at $D/bc_funnel128_s0_r3000 2500 s0_r2500
 for step in 1500 2000 2500; do export_at $D/bc_funnel128_s1 $step s1_$step; done
 cands=($D/bc_funnel128_s0_r3000/bc_policy.rec $D/bc_funnel128_s0_1500/bc_policy.rec $C/s0_r2000.rec $C/s0_r2500.rec
        $C/s1_1500.rec $C/s1_2000.rec $C/s1_2500.rec $D/bc_funnel128_s1/bc_policy.rec)
-TASK=pick_insert IMAGE_SIZE=128 MAX_ATTEMPTS=${MAX_ATTEMPTS:-64} docs/results/probes/launch_selection.sh $S "${cands[@]}" \
-  | tee $S/selection.log
-best=$(sed -n 's/^chosen: candidate \([0-9]*\).*/\1/p' $S/selection.log); bc=${cands[$best]}
-echo "launch BC: $bc (candidate $best)"
-[ -s $S/bc_human.rec ] || .venv/bin/python -m simlauncher.cli experiment head-bc $D/human0_funnel128 --task pick_insert \
-  --encoder $bc --out $S/bc_human.rec --steps 3000
-R="env OUT=runs/probe15 TASK=pick_insert IMAGE_SIZE=128 SIM=$D/dfunnel128 SEED=${SEED:-0} STEPS=15000"
-M="--agent gripper_epsilon=0.1 --agent proposal_margin=0.02 --eval-every 1000"
-$R BC=$bc REAL="$S/sel_$best/*" docs/results/probes/warm_probe_run.sh sl_insert_margin002 $M &
-$R METHOD=ibrl BC=$S/bc_human.rec REAL="$D/human0_funnel128/*" docs/results/probes/warm_probe_run.sh ibrl_insert_margin002 $M &
-wait
+TASK=pick_insert IMAGE_SIZE=128 SIM=$D/dfunnel128 HUMAN=$D/human0_funnel128 OUT=runs/probe15 TAG=insert \
+  AGENT="--agent gripper_epsilon=0.1" docs/results/probes/launch_round.sh $S "${cands[@]}"
 echo ROUND15_DONE
