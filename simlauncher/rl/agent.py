@@ -77,11 +77,21 @@ class Agent:
         self.num_updates = 0
         # The critic-only phase exists to evaluate a BC-initialised actor before improving it; an actor that
         # starts random (no BC policy to distil, e.g. RLPD) would only explore without learning meanwhile.
-        bc_init = bc_policy is not None and cfg.actor_bc_init_steps > 0
+        self.residual_scale = cfg.actor_residual_scale if bc_policy is not None else 0.0
+        bc_init = bc_policy is not None and (cfg.actor_bc_init_steps > 0 or self.residual_scale > 0)
         self.actor_update_after = cfg.actor_update_after if bc_init else 0
         # Like the critic-only phase, the BC anchor needs a policy to anchor to; methods without one (RLPD) run
         # the plain actor objective under the same suite-wide overrides.
         self.actor_bc_weight = cfg.actor_bc_weight if bc_policy is not None else 0.0
+
+    def policy(self, state: torch.Tensor, deterministic: bool = False) -> tuple[torch.Tensor, torch.Tensor]:
+        """The RL policy's continuous action [B, Ac] and log π [B]: the actor's own, or with
+        ``actor_residual_scale`` the BC action plus the scaled residual (log π of the residual)."""
+        a, logp = self.actor(state, deterministic=deterministic)
+        if self.residual_scale == 0:
+            return a, logp
+        a_bc = self.bc.act_tensor(state)[:, : self.ac]
+        return (a_bc + self.residual_scale * a).clamp(-1.0, 1.0), logp
 
     @property
     def alpha(self) -> torch.Tensor:
@@ -107,7 +117,7 @@ class Agent:
 
     def next_value(self, next_state: torch.Tensor, idx: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """v(s') for the continuous critics (subset min; soft; bootstrap proposal if on) and BC-win mask."""
-        a_rl, logp = self.actor(next_state)
+        a_rl, logp = self.policy(next_state)
         if not (self.cfg.bootstrap_proposal and self.bc is not None):
             q_rl = self.critic_target(next_state, a_rl, idx).min(0).values
             v_rl = targets.soft_value(q_rl, logp, self.alpha, self.cfg.backup_entropy)
@@ -147,7 +157,7 @@ class Agent:
         s_rep = s.repeat_interleave(n, dim=0)  # row b·N + i
         a_rand = torch.rand(s_rep.shape[0], self.ac, generator=self.gen) * 2 - 1
         with torch.no_grad():  # the penalty trains the critics only (CQL: policy samples are constants)
-            a_pi, log_pi = self.actor(s_rep)
+            a_pi, log_pi = self.policy(s_rep)
         q_ood = self.critic(torch.cat([s_rep, s_rep]), torch.cat([a_rand, a_pi]))  # [E, 2·B·N]
         q_rand, q_pi = (q.reshape(q.shape[0], -1, n) for q in q_ood.chunk(2, dim=1))
         mc = self._cql_floor(tb)
@@ -213,7 +223,7 @@ class Agent:
     def _actor_step(self, tb: dict[str, torch.Tensor]) -> dict[str, float]:
         if self.cfg.actor_objective == "crr":
             return self._crr_actor_step(tb)
-        a, logp = self.actor(tb["state"])
+        a, logp = self.policy(tb["state"])
         # RLPD: the actor maximises the mean over the whole ensemble (the min-subset is for targets only).
         # Critic weights are frozen here so backward skips their weight gradients (~1/3 of the step's FLOPs).
         self.critic.requires_grad_(False)
@@ -244,7 +254,7 @@ class Agent:
         ensemble's mean scores above one sample of the actor's own. No temperature: the loss has no entropy term."""
         s, a_data = tb["state"], tb["action"][:, : self.ac]
         with torch.no_grad():
-            a_pi, _ = self.actor(s)
+            a_pi, _ = self.policy(s)
             q = self.critic(torch.cat([s, s]), torch.cat([a_data, a_pi])).mean(0)
             q_data, q_pi = q.chunk(2)
             keep = (q_data > q_pi).to(s.dtype)
@@ -258,7 +268,7 @@ class Agent:
     def _bc_anchor(self, state: torch.Tensor) -> tuple[torch.Tensor, dict[str, float]]:
         """Mean squared distance of the actor's mean action to the BC policy's (``actor_bc_weight``), over
         the states where the Q-filter keeps it (all states when ``actor_bc_filter`` is off)."""
-        mean_a = torch.tanh(self.actor.net(state).chunk(2, dim=-1)[0])
+        mean_a, _ = self.policy(state, deterministic=True)
         with torch.no_grad():
             a_bc = self.bc.act_tensor(state)[:, : self.ac]
             keep = torch.ones(state.shape[0], dtype=mean_a.dtype)
@@ -274,7 +284,7 @@ class Agent:
     @torch.no_grad()
     def act_tensor(self, state: torch.Tensor, deterministic: bool) -> torch.Tensor:
         """states [B, D] → actions [B, A] in the task layout."""
-        a, _ = self.actor(state, deterministic=deterministic)
+        a, _ = self.policy(state, deterministic=deterministic)
         if self.grip is None:
             return a
         g = self.grip(state).mean(0).argmax(-1)
@@ -295,7 +305,7 @@ class Agent:
         """Batch-1 proposal path: a_rl for state [1, D] and Q(s, ·) of [a_rl; other [K, A]] → ([1, A], [1 + K]).
 
         Same numbers as ``act_tensor`` + ``q_value`` but each network runs once (the actor's 10 Hz budget)."""
-        a, _ = self.actor(state, deterministic=deterministic)
+        a, _ = self.policy(state, deterministic=deterministic)
         gq_all = None
         if self.grip is not None:
             gq_all = self.grip(state)[:, 0]  # [E, 3]

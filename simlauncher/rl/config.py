@@ -122,6 +122,14 @@ class AgentConfig:
     Q(s, a) > Q(s, a_π) (ensemble mean, one sample a_π ~ π), so the actor only moves towards actions that
     were taken (demos, real rollouts, R) and scored better than its own — it never follows the critic's
     extrapolation off the data, the mechanism that broke the 'sac' actor in docs/rl.md "Fourth round"."""
+    actor_residual_scale: float = 0.0
+    """> 0: the RL actor is a bounded residual on the BC policy, a = clip(a_bc(s) + scale·r(s), −1, 1), with r the
+    tanh-Gaussian's sample in [−1, 1] (residual policy learning: Silver et al. 2018, Johannink et al. 2019;
+    bounded as in Policy Decorator, Yuan et al. 2024). No update can move the actor more than ``scale`` per
+    dimension from the BC action, the drift that broke every learning actor on dex_grasp (docs/rl.md "Fourth
+    round"), and the critics are trained on executed actions inside that band. It starts at the BC action (the
+    actor's small last-layer init), so ``actor_bc_init_steps`` is not run; log π and the entropy target are
+    the residual's. 0: a free actor (RLPD/SAC). Ignored without a BC policy; not with the 'crr' objective."""
     time_limit_is_failure: bool = False
     """Treat a truncated row (the episode hit its time limit, or the sim diverged) as the end of the task: no
     bootstrap from s', as HIL-SERL's FrankaEnv does (``done`` at ``max_episode_length``). False: bootstrap
@@ -162,6 +170,12 @@ class AgentConfig:
     def __post_init__(self) -> None:
         if self.actor_objective not in ACTOR_OBJECTIVES:
             raise ValueError(f"actor_objective must be one of {ACTOR_OBJECTIVES}, got {self.actor_objective!r}")
+        if not 0.0 <= self.actor_residual_scale <= 2.0:
+            raise ValueError(f"actor_residual_scale must be in [0, 2] (a fraction of the [-1, 1] action range), "
+                             f"got {self.actor_residual_scale}")
+        if self.actor_residual_scale > 0 and self.actor_objective == "crr":
+            raise ValueError("actor_objective 'crr' clones stored actions, which a residual bounded around the BC "
+                             "action cannot represent: use actor_residual_scale=0 with 'crr'")
         if self.cql_weight < 0 or self.cql_samples < 1 or (self.cql_batch is not None and self.cql_batch < 1):
             raise ValueError(f"cql_weight must be ≥ 0, cql_samples and cql_batch ≥ 1, got {self.cql_weight}, "
                              f"{self.cql_samples} and {self.cql_batch}")

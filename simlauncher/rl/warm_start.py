@@ -76,7 +76,9 @@ def warm_start(agent, buffers: dict[str, ReplayBuffer], fractions: dict[str, flo
                seed: int = 0, progress: bool = False, log=print) -> dict[str, float]:
     """Apply the agent config's warm start (``actor_bc_init_steps``, ``offline_updates``); returns a summary."""
     cfg, out = agent.cfg, {}
-    if cfg.actor_bc_init_steps > 0 and agent.bc is not None:
+    if agent.residual_scale > 0:
+        log(f"warm start: residual actor (scale {agent.residual_scale}) starts at the BC action; no distillation")
+    elif cfg.actor_bc_init_steps > 0 and agent.bc is not None:
         states = demo_states(buffers, offline_fractions(fractions) or ("sim", "real"))
         out["actor_bc_mse"] = distill_bc_into_actor(agent, states, cfg.actor_bc_init_steps, batch_size, seed=seed,
                                                     progress=progress)

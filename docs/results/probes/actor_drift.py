@@ -5,7 +5,7 @@
 Loads the run's latest checkpoint (config, agent, online buffer) and, on up to 512 states of each buffer
 (R, D_sim, D_real), prints per action dimension the mean |tanh μ(s) − a_bc(s)|, the mean |action| of
 both, and the ensemble-reduced Q of the actor's mean action, the BC action and the stored action.
-Used for the dex_grasp actor probes (docs/rl.md "Fourth round").
+Used for the dex_grasp actor probes (docs/rl.md "Fourth round", "Twelfth round").
 """
 from __future__ import annotations
 
@@ -29,7 +29,7 @@ def buffer_samples(run, samples: int):
             continue
         idx = np.random.default_rng(0).choice(len(buf), min(len(buf), samples), replace=False)
         s = torch.as_tensor(buf.state[idx]).float()  # buffers store features as float16
-        mu = torch.tanh(agent.actor.net(s).chunk(2, -1)[0])
+        mu, _ = agent.policy(s, deterministic=True)  # the deterministic RL action (free or residual actor)
         a_bc = run.bc.act_tensor(s)[:, : agent.ac]
         yield name, buf, idx, s, mu, a_bc, torch.as_tensor(buf.action[idx])[:, : agent.ac]
 
