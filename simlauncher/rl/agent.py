@@ -84,13 +84,16 @@ class Agent:
         # the plain actor objective under the same suite-wide overrides.
         self.actor_bc_weight = cfg.actor_bc_weight if bc_policy is not None else 0.0
 
-    def policy(self, state: torch.Tensor, deterministic: bool = False) -> tuple[torch.Tensor, torch.Tensor]:
+    def policy(self, state: torch.Tensor, deterministic: bool = False,
+               a_bc: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
         """The RL policy's continuous action [B, Ac] and log π [B]: the actor's own, or with
-        ``actor_residual_scale`` the BC action plus the scaled residual (log π of the residual)."""
+        ``actor_residual_scale`` the BC action plus the scaled residual (log π of the residual). ``a_bc``: the
+        BC policy's continuous action on ``state`` where the caller has it already (else computed here)."""
         a, logp = self.actor(state, deterministic=deterministic)
         if self.residual_scale == 0:
             return a, logp
-        a_bc = self.bc.act_tensor(state)[:, : self.ac]
+        if a_bc is None:
+            a_bc = self.bc.act_tensor(state)[:, : self.ac]
         return (a_bc + self.residual_scale * a).clamp(-1.0, 1.0), logp
 
     @property
@@ -117,13 +120,14 @@ class Agent:
 
     def next_value(self, next_state: torch.Tensor, idx: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """v(s') for the continuous critics (subset min; soft; bootstrap proposal if on) and BC-win mask."""
-        a_rl, logp = self.policy(next_state)
-        if not (self.cfg.bootstrap_proposal and self.bc is not None):
+        bootstrap_bc = self.cfg.bootstrap_proposal and self.bc is not None
+        a_bc = self.bc.act_tensor(next_state)[:, : self.ac] if bootstrap_bc else None
+        a_rl, logp = self.policy(next_state, a_bc=a_bc)
+        if not bootstrap_bc:
             q_rl = self.critic_target(next_state, a_rl, idx).min(0).values
             v_rl = targets.soft_value(q_rl, logp, self.alpha, self.cfg.backup_entropy)
             return v_rl, torch.zeros_like(v_rl, dtype=torch.bool)
         # One target forward on [s'; s'] × [a_rl; a_bc], only the subset's critics (same subset for both).
-        a_bc = self.bc.act_tensor(next_state)[:, : self.ac]
         q = self.critic_target(torch.cat([next_state, next_state]), torch.cat([a_rl, a_bc]), idx).min(0).values
         q_rl, q_bc = q.chunk(2)
         v_rl = targets.soft_value(q_rl, logp, self.alpha, self.cfg.backup_entropy)
@@ -268,9 +272,9 @@ class Agent:
     def _bc_anchor(self, state: torch.Tensor) -> tuple[torch.Tensor, dict[str, float]]:
         """Mean squared distance of the actor's mean action to the BC policy's (``actor_bc_weight``), over
         the states where the Q-filter keeps it (all states when ``actor_bc_filter`` is off)."""
-        mean_a, _ = self.policy(state, deterministic=True)
+        a_bc = self.bc.act_tensor(state)[:, : self.ac]  # no_grad inside BCPolicy
+        mean_a, _ = self.policy(state, deterministic=True, a_bc=a_bc)
         with torch.no_grad():
-            a_bc = self.bc.act_tensor(state)[:, : self.ac]
             keep = torch.ones(state.shape[0], dtype=mean_a.dtype)
             if self.cfg.actor_bc_filter:
                 q = self.critic(torch.cat([state, state]), torch.cat([a_bc, mean_a.detach()])).min(0).values

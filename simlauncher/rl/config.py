@@ -160,7 +160,8 @@ class AgentConfig:
     actor_update_after: int = 20_000
     """Critic-only updates before the actor (and temperature) start learning: the critics first evaluate the
     BC-initialised behaviour policy, then the actor improves on them (0: actor from the first update). Only
-    applies when the actor is BC-initialised (``actor_bc_init_steps`` > 0 and a BC policy exists). 20 000 (the
+    applies when the actor starts as the BC policy (a BC policy exists, and ``actor_bc_init_steps`` > 0 or
+    ``actor_residual_scale`` > 0). 20 000 (the
     β anneal length): in every run so far the actor's own updates lowered success — probes p3-p6 after 1500
     updates, and the ROS end-to-end run after 3000 (running success 80 % → 35 %; docs/results.md) — while the
     frozen BC-initialised actor, chosen against the BC action by the critic, rose above BC."""
