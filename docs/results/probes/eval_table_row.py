@@ -6,12 +6,13 @@ Columns: the evaluations in %, their mean from ``--from-step`` on, the last eval
 and the training episodes' successes. A run that has not reached its last step says where it stopped.
 """
 import argparse
+from pathlib import Path
 
 from simlauncher.rl.train_log import read_csv
 
 
 def table_row(label: str, run_dir: str, from_step: int) -> str:
-    evals = {int(r["env_step"]): float(r["success_rate"]) for r in read_csv(f"{run_dir}/evals.csv")}
+    evals = {int(float(r["env_step"])): float(r["success_rate"]) for r in read_csv(f"{run_dir}/evals.csv")}
     steps = sorted(evals)
     window = [evals[k] for k in steps if k >= from_step]
     mean = f"{100 * sum(window) / len(window):.1f} % ({from_step}–{steps[-1]})" if window else "–"
@@ -29,9 +30,11 @@ def main() -> None:
     ap.add_argument("--from-step", type=int, default=3000, help="first env step of the averaged window")
     args = ap.parse_args()
     for item in args.runs:
-        label, _, path = item.partition("=")
-        if not path:
+        label, _, path = item.rpartition("=")   # the last '=': labels may contain one ("s = 0.05")
+        if not label or not path:
             raise SystemExit(f"expected LABEL=RUN_DIR, got {item!r}")
+        if not Path(path, "evals.csv").is_file():
+            raise SystemExit(f"{path}/evals.csv not found: is {path!r} a `simlauncher train --out` dir run with --eval-every?")
         print(table_row(label, path, args.from_step))
 
 
