@@ -7,6 +7,7 @@
 #   docs/results/probes/insert_round18.sh [PHASE]
 #     scales (default): bands 0.05 and 0.1, seed 0
 #     wide:             band 0.2 seed 0, band 0.1 seed 1, and the frozen-actor control on seed 1 (three runs)
+#     band02:           band 0.2 on seeds 1 and 2
 set -euo pipefail
 cd "$(dirname "$0")/../../.."   # the repository root
 D=runs/exp/pick_insert; S=runs/exp/pick_insert_sel
@@ -18,6 +19,7 @@ case ${1:-scales} in
   scales) SEED=0 run sl_insert_res005 $RES=0.05 & SEED=0 run sl_insert_res010 $RES=0.1 & ;;
   wide) SEED=0 run sl_insert_res020 $RES=0.2 & SEED=1 run sl_insert_res010_s1 $RES=0.1 &
     SEED=1 run sl_insert_nomargin_s1 --agent gripper_epsilon=0.1 & ;;
-  *) echo "unknown phase $1 (scales or wide)" >&2; exit 2 ;;
+  band02) SEED=1 run sl_insert_res020_s1 $RES=0.2 & SEED=2 run sl_insert_res020_s2 $RES=0.2 & ;;
+  *) echo "unknown phase $1 (scales, wide or band02)" >&2; exit 2 ;;
 esac
 wait
