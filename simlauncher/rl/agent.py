@@ -84,6 +84,10 @@ class Agent:
         # the plain actor objective under the same suite-wide overrides.
         self.actor_bc_weight = cfg.actor_bc_weight if bc_policy is not None else 0.0
 
+    def bc_continuous(self, state: torch.Tensor) -> torch.Tensor:
+        """The BC policy's continuous action [B, Ac] (its gripper column dropped); no_grad inside BCPolicy."""
+        return self.bc.act_tensor(state)[:, : self.ac]
+
     def policy(self, state: torch.Tensor, deterministic: bool = False,
                a_bc: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
         """The RL policy's continuous action [B, Ac] and log π [B]: the actor's own, or with
@@ -93,7 +97,7 @@ class Agent:
         if self.residual_scale == 0:
             return a, logp
         if a_bc is None:
-            a_bc = self.bc.act_tensor(state)[:, : self.ac]
+            a_bc = self.bc_continuous(state)
         return (a_bc + self.residual_scale * a).clamp(-1.0, 1.0), logp
 
     @property
@@ -121,7 +125,7 @@ class Agent:
     def next_value(self, next_state: torch.Tensor, idx: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """v(s') for the continuous critics (subset min; soft; bootstrap proposal if on) and BC-win mask."""
         bootstrap_bc = self.cfg.bootstrap_proposal and self.bc is not None
-        a_bc = self.bc.act_tensor(next_state)[:, : self.ac] if bootstrap_bc else None
+        a_bc = self.bc_continuous(next_state) if bootstrap_bc else None
         a_rl, logp = self.policy(next_state, a_bc=a_bc)
         if not bootstrap_bc:
             q_rl = self.critic_target(next_state, a_rl, idx).min(0).values
@@ -272,7 +276,7 @@ class Agent:
     def _bc_anchor(self, state: torch.Tensor) -> tuple[torch.Tensor, dict[str, float]]:
         """Mean squared distance of the actor's mean action to the BC policy's (``actor_bc_weight``), over
         the states where the Q-filter keeps it (all states when ``actor_bc_filter`` is off)."""
-        a_bc = self.bc.act_tensor(state)[:, : self.ac]  # no_grad inside BCPolicy
+        a_bc = self.bc_continuous(state)
         mean_a, _ = self.policy(state, deterministic=True, a_bc=a_bc)
         with torch.no_grad():
             keep = torch.ones(state.shape[0], dtype=mean_a.dtype)

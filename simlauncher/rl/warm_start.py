@@ -42,7 +42,7 @@ def distill_bc_into_actor(agent, states: np.ndarray, steps: int, batch_size: int
     for _ in tqdm(range(steps), desc="actor ← BC", disable=not progress, leave=False):
         s = torch.as_tensor(states[rng.integers(0, len(states), batch_size)], dtype=torch.float32)
         with torch.no_grad():
-            target = agent.bc.act_tensor(s)[:, : agent.ac]
+            target = agent.bc_continuous(s)
         mean, _ = agent.actor.net(s).chunk(2, dim=-1)
         loss = F.mse_loss(torch.tanh(mean), target)
         opt.zero_grad(set_to_none=True)
