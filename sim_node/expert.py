@@ -21,11 +21,28 @@ DEX_CLOSED[[13, 14, 15]] = (1.75, 0.5, 0.3)
 FUNNEL_SLOPE = 2.0
 """Height above the grasp point per metre of xy error in the 'funnel' approach (2: a 45°-ish cone, steep
 enough that the open fingers clear the toast's 2.2 cm top while still 1 cm off)."""
-APPROACHES = ("phased", "funnel")
-"""How the gripper tasks' expert reaches the grasp point. 'phased': hover 10 cm above, then descend (two
-phases switched by tolerances and timeouts). 'funnel': one Markov rule, the target height above the grasp
-point grows with the xy error (see ``ScriptedExpert._funnel``), so the command is a function of the
-observable state alone — what a BC policy, which cannot see the expert's phase, can imitate."""
+SLOT_FUNNEL_SLOPE = 3.0
+"""'funnel_slot': height above the insertion point per metre of xy error between where the held toast would
+enter and the slot (the toast's bottom reaches the slot mouth 4.2 cm above the insertion point). Chosen on
+30 scenes outside the evaluation set (seeds 90000+k): slopes 2 / 3 / 5 insert 30 / 29 / 25 of 30 in `real`
+(73 / 82 / 110 steps on average; 3 and 5: 30 of 30 in `twin`); a steeper cone turns the `real` arm's ~1 cm
+xy oscillation (command latency) into height swings, and it never settles within the release tolerance."""
+SLOT_CLEAR_Z_M = 0.21
+"""'funnel_slot': below this TCP height (toast bottom < 2 cm above the toaster's top) a held toast that is
+not yet over the slot (xy error > SLOT_OVER_M) is only raised: a sideways carry would hit the toaster."""
+SLOT_RELEASE_XY_M = 0.008
+"""'funnel_slot': release once within 5 mm of the insertion height and this close in xy (inside the slot
+its walls hold the toast within 1 cm; the `real` arm's xy oscillates by ~1 cm with the command latency)."""
+SLOT_OVER_M = 0.02
+"""'funnel_slot': xy error under which the toast counts as over the slot (the funnel then governs the height)."""
+APPROACHES = ("phased", "funnel", "funnel_slot")
+"""How the gripper tasks' expert reaches the grasp point (and, 'funnel_slot', the goal). 'phased': hover 10 cm
+above, then descend (two phases switched by tolerances and timeouts). 'funnel': one Markov rule, the target
+height above the grasp point grows with the xy error (see ``ScriptedExpert._funnel``), so the command is a
+function of the observable state alone — what a BC policy, which cannot see the expert's phase, can imitate.
+'funnel_slot': 'funnel', and the lift / carry / lower phases after the grasp replaced by the same kind of rule
+over the goal (``ScriptedExpert._slot_funnel``): the sixth round's BC lowered the toast while still 1.2 cm
+off, because the phased expert lowers on a tolerance-or-timeout switch it cannot see."""
 
 
 class ScriptedExpert:
@@ -92,8 +109,10 @@ class ScriptedExpert:
 
     def _pick_and(self, env, s, grasp, place, lift_z, release_z_slack) -> np.ndarray:
         tcp = env.data.site_xpos[env.tcp_site]
-        if self.phase <= 1 and self.approach == "funnel":
+        if self.phase <= 1 and self.approach in ("funnel", "funnel_slot"):
             return self._funnel(env, tcp, grasp)
+        if 3 <= self.phase <= 5 and self.approach == "funnel_slot":
+            return self._slot_funnel(env, s, tcp, place, lift_z)
         p = self.phase
         if p == 0:  # above the object, gripper open
             t = grasp + np.array([0, 0, 0.1])
@@ -141,6 +160,25 @@ class ScriptedExpert:
             return self._gripper_action(np.zeros(3), GRIPPER_CLOSE)
         target = grasp + np.array([0.0, 0.0, min(0.1, FUNNEL_SLOPE * err_xy)])
         return self._gripper_action(self._move(env, target), GRIPPER_OPEN)
+
+    def _slot_funnel(self, env, s, tcp, place, lift_z) -> np.ndarray:
+        """Markov carry-and-lower ('funnel_slot'), the held toast's counterpart of ``_funnel``: aim the TCP where
+        the toast sits over the goal (corrected for where it is held), at SLOT_FUNNEL_SLOPE × (xy error) above
+        the insertion height, capped at ``lift_z``; below SLOT_CLEAR_Z_M and not yet over the goal, rise
+        only. Within 5 mm of the insertion point go to the release phase. No phase or timeout switches the
+        descent, so the same image never carries both "hold up here" and "go down"."""
+        obj_rel = s.obj_pos - tcp
+        over = np.array([place[0] - obj_rel[0], place[1] - obj_rel[1]])
+        err_xy = float(np.linalg.norm(over - tcp[:2]))
+        down = np.array([over[0], over[1], place[2]])
+        if abs(tcp[2] - down[2]) < 0.005 and err_xy < SLOT_RELEASE_XY_M:
+            self.phase, self.count = 6, 0
+            return self._gripper_action(np.zeros(3), GRIPPER_OPEN)
+        if err_xy > SLOT_OVER_M and tcp[2] < SLOT_CLEAR_Z_M:
+            target = np.array([tcp[0], tcp[1], lift_z])
+        else:
+            target = np.array([over[0], over[1], min(lift_z, place[2] + SLOT_FUNNEL_SLOPE * err_xy)])
+        return self._gripper_action(self._move(env, target), GRIPPER_STAY)
 
     # --- dex grasp ---------------------------------------------------------------------------
     def _hand_delta(self, env, target) -> np.ndarray:

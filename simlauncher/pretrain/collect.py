@@ -39,7 +39,8 @@ class CollectConfig:
     """Keep only successful episodes (failures are counted, not stored)."""
     expert_approach: str = "phased"
     """How the scripted expert reaches the grasp point (gripper tasks): 'phased' (hover, then descend) or
-    'funnel' (a Markov rule a BC policy can imitate; sim_node.expert.APPROACHES)."""
+    'funnel' (a Markov rule a BC policy can imitate) or 'funnel_slot' (also Markov over the goal;
+    sim_node.expert.APPROACHES)."""
     action_noise: float = 0.0
     """Std of Gaussian noise added to the *executed* continuous action dims (clipped to [-1, 1]) while the
     stored label stays the source's action (DART, Laskey et al. 2017): the demos then cover the states a BC

@@ -135,6 +135,26 @@ def test_funnel_expert_inserts_and_its_approach_depends_on_the_state_alone():
         ScriptedExpert("pick_insert", approach="teleport")
 
 
+@pytest.mark.parametrize("profile", ["twin", "real"])
+def test_funnel_slot_expert_inserts_and_its_carry_depends_on_the_state_alone(profile):
+    env = SimLauncherEnv("pick_insert", profile=profile, render=False, seed=0)
+    wins = [run_episode(env, ScriptedExpert("pick_insert", approach="funnel_slot"), seed=1000 + s)[0]
+            for s in range(10)]
+    assert np.mean(wins) >= 0.8, f"funnel_slot expert success {np.mean(wins):.2f} over 10 seeds in {profile}"
+    # Markov after the grasp: an expert 15 steps into its lift/carry and a fresh one told only that the toast
+    # is held (phase 3) command the same; the phased expert's lift/carry/lower switches depend on its counters
+    env.reset(seed=3)
+    walked = ScriptedExpert("pick_insert", approach="funnel_slot")
+    while walked.phase < 3:
+        env.step(walked.act(env))
+    for _ in range(15):
+        env.step(walked.act(env))
+    assert 3 <= walked.phase <= 5, "released within 15 steps of the grasp; pick another state"
+    held = ScriptedExpert("pick_insert", approach="funnel_slot")
+    held.phase = 3
+    np.testing.assert_array_equal(walked.act(env), held.act(env))
+
+
 def test_profiles_differ_in_images_and_dynamics():
     twin = SimLauncherEnv("pick_place", "twin", image_size=64, seed=0)
     real = SimLauncherEnv("pick_place", "real", image_size=64, seed=0)
