@@ -33,6 +33,8 @@ not yet over the slot (xy error > SLOT_OVER_M) is only raised: a sideways carry 
 SLOT_RELEASE_XY_M = 0.008
 """'funnel_slot': release once within 5 mm of the insertion height and this close in xy (inside the slot
 its walls hold the toast within 1 cm; the `real` arm's xy oscillates by ~1 cm with the command latency)."""
+SLOT_RELEASE_ABOVE_M = 0.005
+"""'funnel_slot': release once the TCP is less than this above the insertion point."""
 SLOT_OVER_M = 0.02
 """'funnel_slot': xy error under which the toast counts as over the slot (the funnel then governs the height)."""
 APPROACHES = ("phased", "funnel", "funnel_slot")
@@ -171,7 +173,7 @@ class ScriptedExpert:
         over = np.array([place[0] - obj_rel[0], place[1] - obj_rel[1]])
         err_xy = float(np.linalg.norm(over - tcp[:2]))
         down = np.array([over[0], over[1], place[2]])
-        if abs(tcp[2] - down[2]) < 0.005 and err_xy < SLOT_RELEASE_XY_M:
+        if tcp[2] - down[2] < SLOT_RELEASE_ABOVE_M and err_xy < SLOT_RELEASE_XY_M:
             self.phase, self.count = 6, 0
             return self._gripper_action(np.zeros(3), GRIPPER_OPEN)
         if err_xy > SLOT_OVER_M and tcp[2] < SLOT_CLEAR_Z_M:
