@@ -1,7 +1,8 @@
 #!/bin/bash
 # Nineteenth round (issue 9): a teacher that is Markov over the slot too ('funnel_slot', sim_node/expert.py).
 # The same 128² BC recipe as the sixth / fifteenth rounds on 100 funnel_slot demos; every stage resumes.
-#   docs/results/probes/insert_round19.sh [stage ...]     stages: dsim  bc_S (S = seed)  eval_S_STEP
+#   docs/results/probes/insert_round19.sh [stage ...]     stages: dsim dlat  bc_S bcmix_S bclat_S (S = seed)
+#     eval_S_STEP evalmix_S_STEP evallat_S_STEP
 set -euo pipefail
 cd "$(dirname "$0")/../../.."   # the repository root
 export MUJOCO_GL=egl OMP_NUM_THREADS=1
@@ -11,17 +12,31 @@ for stage in "$@"; do case $stage in
   dsim)   # 100 funnel_slot demos in the twin (the funnel demos' seed 0), rendered at 128²
     $P pretrain collect --out $D/states_slot --task pick_insert --source expert --expert-approach funnel_slot --episodes 100 --workers 1 --seed 0
     $P pretrain render $D/states_slot --out $D/dslot128 --task pick_insert --image-size 128 --workers 1 ;;
+  dlat)   # 100 more funnel_slot demos (seed 1) in the twin with one step of command latency, rendered in that
+          # profile (its visuals are the twin's; the state layout carries the pending command)
+    L=docs/results/probes/insert_slot/profiles/twin_latency1.yaml
+    $P pretrain collect --out $D/states_slot_lat1 --task pick_insert --profile $L --source expert --expert-approach funnel_slot --episodes 100 --workers 1 --seed 1
+    $P pretrain render $D/states_slot_lat1 --out $D/dslot_lat1_128 --task pick_insert --profile $L --image-size 128 --workers 1 --seed 1 ;;
+  bcmix_*) # the 128² recipe on both demo sets (latency 0 and 1: a latency randomisation over {0, 1})
+    s=${stage#bcmix_}
+    $P pretrain bc $D/dslot128 $D/dslot_lat1_128 --task pick_insert --run-dir $D/bc_slotmix128_s$s --steps 3000 --batch-size 32 --seed $s \
+      --checkpoint-every 250 --input-size 128 --augment-shift-pad 8 ;;
+  bclat_*) # the 128² recipe on the latency-1 demos alone (a twin that models the latency)
+    s=${stage#bclat_}
+    $P pretrain bc $D/dslot_lat1_128 --task pick_insert --run-dir $D/bc_slotlat128_s$s --steps 3000 --batch-size 32 --seed $s \
+      --checkpoint-every 250 --input-size 128 --augment-shift-pad 8 ;;
   bc_*)   # the 128² recipe straight to 3000 steps; checkpoints every 250 for the intermediate evaluations
     s=${stage#bc_}
     $P pretrain bc $D/dslot128 --task pick_insert --run-dir $D/bc_slot128_s$s --steps 3000 --batch-size 32 --seed $s \
       --checkpoint-every 250 --input-size 128 --augment-shift-pad 8 ;;
-  eval_*) # eval_S_STEP: export that checkpoint, then the stage breakdown on the 20 evaluation scenes, twin and real
-    IFS=_ read -r _ s step <<< "$stage"; R=$D/bc_slot128_s$s; E=$R/bc_step$step.rec
+  eval_*|evalmix_*|evallat_*) # eval_S_STEP: export that checkpoint, then the stage breakdown on the 20 evaluation scenes, twin and real
+    IFS=_ read -r kind s step <<< "$stage"; R=$D/bc_slot128_s$s; [ $kind = evalmix ] && R=$D/bc_slotmix128_s$s; [ $kind = evallat ] && R=$D/bc_slotlat128_s$s
+    E=$R/bc_step$step.rec
     [ -f $E ] || .venv/bin/python docs/results/table2/export_ckpt.py $R $step $E
     for prof in twin real; do
-      F=$OUTD/phases_s${s}_${step}_$prof.json
+      F=$OUTD/phases_${kind#eval}s${s}_${step}_$prof.json
       [ -f $F ] || .venv/bin/python docs/results/probes/insert_phases.py --policy $E --profile $prof --episodes 20 --image-size 128 --out $F
     done ;;
-  *) echo "unknown stage $stage (dsim, bc_S, eval_S_STEP)" >&2; exit 2 ;;
+  *) echo "unknown stage $stage (dsim, dlat, bc_S, bcmix_S, bclat_S, eval_S_STEP, evalmix_S_STEP, evallat_S_STEP)" >&2; exit 2 ;;
 esac; done
 echo ROUND19_DONE "$@"
