@@ -25,8 +25,9 @@ SLOT_FUNNEL_SLOPE = 3.0
 """'funnel_slot': height above the insertion point per metre of xy error between where the held toast would
 enter and the slot (the toast's bottom reaches the slot mouth 4.2 cm above the insertion point). Chosen on
 30 scenes outside the evaluation set (seeds 90000+k): slopes 2 / 3 / 5 insert 30 / 29 / 25 of 30 in `real`
-(73 / 82 / 110 steps on average; 3 and 5: 30 of 30 in `twin`); a steeper cone turns the `real` arm's ~1 cm
-xy oscillation (command latency) into height swings, and it never settles within the release tolerance."""
+(73 / 81 / 110 steps on average; docs/results/probes/insert_slot/slope_sweep.py; 3 and 5: 30 of 30 in `twin`).
+A steeper cone turns the `real` arm's ~1 cm xy oscillation (command latency) into height swings, and it never
+settles within the release tolerance."""
 SLOT_CLEAR_Z_M = 0.21
 """'funnel_slot': below this TCP height (toast bottom < 2 cm above the toaster's top) a held toast that is
 not yet over the slot (xy error > SLOT_OVER_M) is only raised: a sideways carry would hit the toaster."""
