@@ -32,10 +32,11 @@ SLOT_CLEAR_Z_M = 0.21
 """'funnel_slot': below this TCP height (toast bottom < 2 cm above the toaster's top) a held toast that is
 not yet over the slot (xy error > SLOT_OVER_M) is only raised: a sideways carry would hit the toaster."""
 SLOT_RELEASE_XY_M = 0.008
-"""'funnel_slot': release once within 5 mm of the insertion height and this close in xy (inside the slot
-its walls hold the toast within 1 cm; the `real` arm's xy oscillates by ~1 cm with the command latency)."""
+"""'funnel_slot': release only this close in xy (inside the slot its walls hold the toast within 1 cm; the
+`real` arm's xy oscillates by ~1 cm with the command latency)."""
 SLOT_RELEASE_ABOVE_M = 0.005
-"""'funnel_slot': release once the TCP is less than this above the insertion point."""
+"""'funnel_slot': release once the TCP is less than this above the insertion height (and within
+SLOT_RELEASE_XY_M in xy)."""
 SLOT_OVER_M = 0.02
 """'funnel_slot': xy error under which the toast counts as over the slot (the funnel then governs the height)."""
 APPROACHES = ("phased", "funnel", "funnel_slot")
@@ -168,8 +169,9 @@ class ScriptedExpert:
         """Markov carry-and-lower ('funnel_slot'), the held toast's counterpart of ``_funnel``: aim the TCP where
         the toast sits over the goal (corrected for where it is held), at SLOT_FUNNEL_SLOPE × (xy error) above
         the insertion height, capped at ``lift_z``; below SLOT_CLEAR_Z_M and not yet over the goal, rise
-        only. Within 5 mm of the insertion point go to the release phase. No phase or timeout switches the
-        descent, so the same image never carries both "hold up here" and "go down"."""
+        only. Less than SLOT_RELEASE_ABOVE_M above the insertion height and within SLOT_RELEASE_XY_M in xy, go to
+        the release phase. No phase or timeout switches the descent, so the same image never carries both "hold
+        up here" and "go down"."""
         obj_rel = s.obj_pos - tcp
         over = np.array([place[0] - obj_rel[0], place[1] - obj_rel[1]])
         err_xy = float(np.linalg.norm(over - tcp[:2]))

@@ -145,8 +145,11 @@ def test_funnel_slot_expert_inserts_and_its_carry_depends_on_the_state_alone(pro
     # is held (phase 3) command the same; the phased expert's lift/carry/lower switches depend on its counters
     env.reset(seed=3)
     walked = ScriptedExpert("pick_insert", approach="funnel_slot")
-    while walked.phase < 3:
+    for _ in range(80):  # the grasp closes within ~20 steps (funnel approach); bounded so a regression fails
+        if walked.phase >= 3:
+            break
         env.step(walked.act(env))
+    assert walked.phase >= 3, "the funnel_slot expert did not grasp within 80 steps"
     for _ in range(15):
         env.step(walked.act(env))
     assert 3 <= walked.phase <= 5, "released within 15 steps of the grasp; pick another state"
