@@ -204,9 +204,10 @@ class Agent:
         td_loss = F.mse_loss(q, y.unsqueeze(0).expand_as(q))
         loss = td_loss * q.shape[0]
         extra: dict[str, float] = {}
-        if self.cfg.cql_weight > 0:
+        w = self.cfg.cql_weight if self.cfg.gripper_cql_weight is None else self.cfg.gripper_cql_weight
+        if w > 0:
             penalty = conservative.discrete_penalty(q_all, q, self._cql_floor(tb))
-            loss = loss + self.cfg.cql_weight * penalty.sum()
+            loss = loss + w * penalty.sum()
             extra["grip_cql_penalty"] = penalty.mean().item()
         self.grip_opt.zero_grad(set_to_none=True)
         loss.backward()

@@ -146,6 +146,13 @@ class AgentConfig:
     so the critics rank actions near the data instead of extrapolating flat. Applied to the continuous critics
     and (discrete CQL) the gripper critic. 0: off (RLPD). The Q scale here is [0, 1] (sparse success reward),
     against CQL's tens to hundreds, so useful weights are far below CQL's 5."""
+    gripper_cql_weight: float | None = None
+    """Weight of the discrete CQL penalty on the gripper critic alone (None: ``cql_weight``). Why separate: the
+    offline warm start sees only the demos' gripper commands, and the gripper critic extrapolates the others
+    upward — after it, SimLauncher's pick_insert critic preferred "close" on 85 % of the approach states where
+    the demos kept the gripper open, and the step-0 agent fell to 10 % against its BC's 90 % (docs/results.md,
+    "Twentieth round"). With the Cal-QL floor the penalty only pulls unseen commands down to the demo's return,
+    so under ``proposal_margin`` the BC's command keeps the step."""
     cql_samples: int = 4
     """Uniform and policy action samples per state (N each) in the CQL log-sum-exp (CQL: 10; 4 keeps the
     extra critic forward at 8 × the batch on the 2-core CPU)."""
@@ -177,6 +184,8 @@ class AgentConfig:
         if self.actor_residual_scale > 0 and self.actor_objective == "crr":
             raise ValueError("actor_objective 'crr' clones stored actions, which a residual bounded around the BC "
                              "action cannot represent: use actor_residual_scale=0 with 'crr'")
+        if self.gripper_cql_weight is not None and self.gripper_cql_weight < 0:
+            raise ValueError(f"gripper_cql_weight must be ≥ 0 or None (use cql_weight), got {self.gripper_cql_weight}")
         if self.cql_weight < 0 or self.cql_samples < 1 or (self.cql_batch is not None and self.cql_batch < 1):
             raise ValueError(f"cql_weight must be ≥ 0, cql_samples and cql_batch ≥ 1, got {self.cql_weight}, "
                              f"{self.cql_samples} and {self.cql_batch}")

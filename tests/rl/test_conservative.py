@@ -44,6 +44,8 @@ def test_discrete_penalty_raises_the_taken_command_and_lowers_the_others():
 def test_negative_weight_is_refused():
     with pytest.raises(ValueError, match="cql_weight"):
         AgentConfig(cql_weight=-1.0)
+    with pytest.raises(ValueError, match="gripper_cql_weight"):
+        AgentConfig(gripper_cql_weight=-0.1)
 
 
 def _fixed_data(n=64, d=6, seed=0):
@@ -55,11 +57,11 @@ def _fixed_data(n=64, d=6, seed=0):
                 next_state=rng.standard_normal((n, d)).astype(np.float32)), a_star
 
 
-def _action_gap(cql_weight: float) -> tuple[float, float]:
+def _action_gap(cql_weight: float, **agent) -> tuple[float, float]:
     """Train on the fixed data; return Q(s, a*) − mean Q(s, uniform a), for the continuous and gripper critics."""
     task = get_task("pick_place")
     cfg, _ = method_config("rlpd", task, num_critics=2, critic_hidden=(64, 64), actor_hidden=(32,),
-                           gripper_hidden=(32,), cql_weight=cql_weight, actor_update_after=10_000)
+                           gripper_hidden=(32,), cql_weight=cql_weight, actor_update_after=10_000, **agent)
     batch, a_star = _fixed_data()
     agent = Agent(cfg, task, 6, seed=0)
     agent.actor_update_after = 10_000  # RLPD has no BC warm start; keep the actor still, only critics differ
@@ -70,7 +72,7 @@ def _action_gap(cql_weight: float) -> tuple[float, float]:
         q_star = agent.critic(s, torch.as_tensor(a_star[:3]).expand(len(s), 3)).mean()
         a_rand = torch.rand(len(s) * 8, 3, generator=torch.Generator().manual_seed(1)) * 2 - 1
         q_rand = agent.critic(s.repeat_interleave(8, 0), a_rand).mean()
-        g = agent.grip(s).mean(0)  # [B, 3]; stored command 'close' = index 2
+        g = agent.grip(s).mean(0)  # [B, 3]; stored command +1.0 ('open') = index 2
         grip_gap = (g[:, 2] - g[:, :2].mean(1)).mean()
     return (q_star - q_rand).item(), grip_gap.item()
 
@@ -82,3 +84,14 @@ def test_cql_makes_the_critics_rank_the_stored_action_above_others():
     # stored action is clearly the maximum, in both the continuous and the gripper critic.
     assert cql_gap > plain_gap + 0.2 and cql_gap > 0.3
     assert cql_grip > plain_grip + 0.2 and cql_grip > 0.3
+
+
+def test_gripper_cql_weight_makes_only_the_gripper_critic_conservative():
+    plain_gap, plain_grip = _action_gap(0.0)
+    gap, grip = _action_gap(0.0, gripper_cql_weight=0.5)
+    # the continuous critics train exactly as without a penalty; the gripper critic now ranks the stored command first
+    assert gap == pytest.approx(plain_gap, abs=1e-6)
+    assert grip > plain_grip + 0.2 and grip > 0.3
+    # and it overrides cql_weight for the gripper critic: 0 switches the gripper penalty off under cql_weight 0.5
+    _, grip_off = _action_gap(0.5, gripper_cql_weight=0.0)
+    assert grip_off == pytest.approx(plain_grip, abs=1e-6)

@@ -1,0 +1,31 @@
+#!/bin/bash
+# Twentieth round (issue 9): RL on pick_insert from the first sim-BC that transfers, the nineteenth round's
+# latency-1 BC (insert_round19.sh dlat bclat_0 bclat_1: 90 % / 30 % alone in `real`). Every stage resumes.
+#   docs/results/probes/insert_round20.sh launch   the launch selection over the two latency-1 BC seeds (their 10
+#                                                  selection rollouts each are the nineteenth round's), the chosen
+#                                                  one's D_real to 20 successes, IBRL's human-BC head on its encoder
+#   docs/results/probes/insert_round20.sh rl [N]   seed N (default 0), four runs at once on the two cores:
+#     sl_slot_margin002   SimLauncher, proposal margin 0.02 (the pick_place recipe, fourteenth round)
+#     sl_slot_res005      SimLauncher, residual actor s = 0.05, margin 0 (the dex_grasp recipe, seventeenth round)
+#     ibrl_slot_margin002 IBRL: human-BC head on the same encoder, the 20 human demos, margin 0.02
+#     rlpd_slot           RLPD: the same encoder, the 20 human demos, no BC
+set -euo pipefail
+cd "$(dirname "$0")/../../.."   # the repository root
+export MUJOCO_GL=egl OMP_NUM_THREADS=1
+D=runs/exp/pick_insert; S=runs/exp/pick_insert_sel19; BC=$D/bc_slotlat128_s0/bc_policy.rec
+export OUT=runs/probe20 TASK=pick_insert IMAGE_SIZE=128 SIM=$D/dslot_lat1_128 STEPS=15000
+run() { docs/results/probes/warm_probe_run.sh "$@" --agent gripper_epsilon=0.1 --eval-every 1000; }
+case ${1:?stage: launch or rl} in
+  launch) HUMAN=$D/human0_funnel128 TAG=slot NO_RL=1 docs/results/probes/launch_round.sh $S \
+            $BC $D/bc_slotlat128_s1/bc_policy.rec ;;
+  rl) n=${2:-0}; sfx=$([ "$n" = 0 ] || echo _s$n); export SEED=$n
+    # the launch BC must be the one the selection chose (candidate 0); a rerun that chose otherwise stops here
+    grep -q '^chosen: candidate 0' $S/selection.log || { echo "the selection did not choose candidate 0; see $S/selection.log" >&2; exit 1; }
+    BC=$BC REAL="$S/sel_0/*" run sl_slot_margin002$sfx --agent proposal_margin=0.02 &
+    BC=$BC REAL="$S/sel_0/*" run sl_slot_res005$sfx --agent actor_update_after=1000 --agent actor_residual_scale=0.05 &
+    METHOD=ibrl BC=$S/bc_human.rec REAL="$D/human0_funnel128/*" run ibrl_slot_margin002$sfx --agent proposal_margin=0.02 &
+    METHOD=rlpd BC=$BC REAL="$D/human0_funnel128/*" run rlpd_slot$sfx &
+    wait ;;
+  *) echo "unknown stage $1 (launch or rl)" >&2; exit 2 ;;
+esac
+echo ROUND20_DONE "$@"
