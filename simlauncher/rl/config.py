@@ -144,8 +144,9 @@ class AgentConfig:
     """Weight of the conservative penalty in the critic losses (CQL(H), Kumar et al. 2020; see
     simlauncher/rl/conservative.py): Q is pushed down on uniform and policy actions and up on the stored ones,
     so the critics rank actions near the data instead of extrapolating flat. Applied to the continuous critics
-    and (discrete CQL) the gripper critic, whose weight ``gripper_cql_weight`` can set apart. 0: off (RLPD). The Q scale here is [0, 1] (sparse success reward),
-    against CQL's tens to hundreds, so useful weights are far below CQL's 5."""
+    and (discrete CQL) the gripper critic, unless ``gripper_cql_weight`` sets the gripper critic's own. 0: off
+    (RLPD). The Q scale here is [0, 1] (sparse success reward), against CQL's tens to hundreds, so useful
+    weights are far below CQL's 5."""
     gripper_cql_weight: float | None = None
     """Weight of the discrete CQL penalty on the gripper critic alone (None: ``cql_weight``). Why separate: the
     offline warm start sees only the demos' gripper commands, and the gripper critic extrapolates the others
