@@ -1,12 +1,18 @@
 """One markdown table row per probe run, from its evals.csv and episodes.csv (issue #9 probe tables).
 
     .venv/bin/python docs/results/probes/eval_table_row.py LABEL=RUN_DIR [...] [--from-step 3000]
+    .venv/bin/python docs/results/probes/eval_table_row.py "LABEL=SEED0_DIR,SEED1_DIR,SEED2_DIR" ...
 
 Columns: the evaluations in %, their mean from ``--from-step`` on, the last evaluation, the first step at 100 %,
 and the training episodes' successes. A run that has not reached its last step says where it stopped.
+Several run directories after one label, comma-separated, are seeds of one method: the row gives the seed mean
+of each evaluation, mean ± std over seeds of the window mean and of the last evaluation, at the steps every seed
+reached, each seed's first 100 %, and the training episodes of all seeds up to that step.
 """
 import argparse
 from pathlib import Path
+
+import numpy as np
 
 from simlauncher.rl.train_log import read_csv
 
@@ -24,6 +30,25 @@ def table_row(label: str, run_dir: str, from_step: int) -> str:
     return f"| {label} | {row} | {mean} | {round(100 * evals[steps[-1]])} % at {steps[-1]} | {first} | {share} |"
 
 
+def pooled_row(label: str, run_dirs: list[str], from_step: int) -> str:
+    curves = [{int(float(r["env_step"])): 100 * float(r["success_rate"]) for r in read_csv(f"{d}/evals.csv")}
+              for d in run_dirs]
+    steps = sorted(set.intersection(*(set(c) for c in curves)))
+    if not steps:
+        raise SystemExit(f"the runs {run_dirs} share no evaluation step")
+    success = np.array([[c[k] for k in steps] for c in curves])   # seeds × steps
+    in_window = np.array(steps) >= from_step
+    window = success[:, in_window].mean(1) if in_window.any() else None
+    mean = f"{window.mean():.1f} ± {window.std():.1f} % ({from_step}–{steps[-1]})" if window is not None else "–"
+    first = " / ".join(next((str(k) for k in steps if c[k] >= 100), "never") for c in curves)
+    episodes = [e for d in run_dirs for e in read_csv(f"{d}/episodes.csv") if float(e["env_step"]) <= steps[-1]]
+    wins = sum(int(float(e["success"])) for e in episodes)
+    share = f"{wins} of {len(episodes)} ({100 * wins / max(1, len(episodes)):.0f} %)"
+    row = " ".join(f"{m:.0f}" for m in success.mean(0))
+    last = f"{success[:, -1].mean():.1f} ± {success[:, -1].std():.1f} % at {steps[-1]}"
+    return f"| {label} ({len(run_dirs)} seeds) | {row} | {mean} | {last} | {first} | {share} |"
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("runs", nargs="+", metavar="LABEL=RUN_DIR", help="a label and a `simlauncher train --out` dir")
@@ -33,9 +58,11 @@ def main() -> None:
         label, _, path = item.rpartition("=")   # the last '=': labels may contain one ("s = 0.05")
         if not label or not path:
             raise SystemExit(f"expected LABEL=RUN_DIR, got {item!r}")
-        if not Path(path, "evals.csv").is_file():
-            raise SystemExit(f"{path}/evals.csv not found: is {path!r} a `simlauncher train --out` dir run with --eval-every?")
-        print(table_row(label, path, args.from_step))
+        dirs = path.split(",")
+        for d in dirs:
+            if not Path(d, "evals.csv").is_file():
+                raise SystemExit(f"{d}/evals.csv not found: is {d!r} a `simlauncher train --out` dir run with --eval-every?")
+        print(table_row(label, path, args.from_step) if len(dirs) == 1 else pooled_row(label, dirs, args.from_step))
 
 
 if __name__ == "__main__":

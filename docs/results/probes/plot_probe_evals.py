@@ -1,17 +1,30 @@
 """Evaluation success against env steps for probe runs (one line per CSV), issue #9 probes.
 
     .venv/bin/python docs/results/probes/plot_probe_evals.py LABEL=RUN.evals.csv [...] --out F.png [--bc 95 --bc-label ...]
+    .venv/bin/python docs/results/probes/plot_probe_evals.py "SimLauncher=s0.evals.csv,s1.evals.csv,s2.evals.csv" ... --out F.png
 
 Each argument is a label and an ``evals.csv`` written by ``simlauncher train --eval-every`` (or its copy under
-docs/results/probes/). ``--bc`` draws the launch policy's own success on the same scenes as a dashed line.
+docs/results/probes/). Several CSVs after one label, comma-separated, are seeds of one method: the line is their
+mean and the band their minimum to maximum, at each step that every one of them reached so far (the label says
+how many seeds). ``--bc`` draws the launch policy's own success on the same scenes as a dashed line.
 """
 import argparse
 
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
+import numpy as np
 
 from simlauncher.rl.train_log import read_csv
+
+
+def pooled_curve(paths: list[str]) -> tuple[list[int], np.ndarray]:
+    """Evaluation success in % of each seed (rows) at the steps all of ``paths`` reached (columns)."""
+    curves = [{int(r["env_step"]): 100 * float(r["success_rate"]) for r in read_csv(p)} for p in paths]
+    steps = sorted(set.intersection(*(set(c) for c in curves)))
+    if not steps:
+        raise SystemExit(f"the runs {paths} share no evaluation step; plot them one by one")
+    return steps, np.array([[c[k] for k in steps] for c in curves])
 
 
 def main() -> None:
@@ -27,9 +40,12 @@ def main() -> None:
         label, _, path = item.partition("=")
         if not path:
             raise SystemExit(f"expected LABEL=CSV, got {item!r}")
-        rows = read_csv(path)
-        ax.plot([int(r["env_step"]) for r in rows], [100 * float(r["success_rate"]) for r in rows], marker="o",
-                ms=3, label=label)
+        steps, success = pooled_curve(path.split(","))
+        if len(success) > 1:
+            label = f"{label} (mean of {len(success)} seeds, band min–max)"
+        (line,) = ax.plot(steps, success.mean(0), marker="o", ms=3, label=label)
+        if len(success) > 1:
+            ax.fill_between(steps, success.min(0), success.max(0), color=line.get_color(), alpha=0.15)
     for i, bc in enumerate(args.bc):
         ax.axhline(bc, ls="--", lw=1, color=f"C{7 + i % 3}",
                    label=args.bc_label[i] if i < len(args.bc_label) else f"BC alone ({bc:.0f} %)")
