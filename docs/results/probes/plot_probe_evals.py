@@ -6,7 +6,8 @@
 Each argument is a label and an ``evals.csv`` written by ``simlauncher train --eval-every`` (or its copy under
 docs/results/probes/). Several CSVs after one label, comma-separated, are seeds of one method: the line is their
 mean and the band their minimum to maximum, at each step that every one of them reached so far (the label says
-how many seeds). ``--bc`` draws the launch policy's own success on the same scenes as a dashed line.
+how many seeds); each seed is also drawn as a thin line. ``--bc`` draws the launch policy's own success on the
+same scenes as a dashed line.
 """
 import argparse
 
@@ -40,12 +41,17 @@ def main() -> None:
         label, _, path = item.partition("=")
         if not path:
             raise SystemExit(f"expected LABEL=CSV, got {item!r}")
-        steps, success = pooled_curve(path.split(","))
+        paths = path.split(",")
+        steps, success = pooled_curve(paths)
         if len(success) > 1:
             label = f"{label} (mean of {len(success)} seeds, band min–max)"
         (line,) = ax.plot(steps, success.mean(0), marker="o", ms=3, label=label)
         if len(success) > 1:
             ax.fill_between(steps, success.min(0), success.max(0), color=line.get_color(), alpha=0.15)
+            for p in paths:   # each seed thin, so the steps that not every seed reached yet still show
+                rows = read_csv(p)
+                ax.plot([int(r["env_step"]) for r in rows], [100 * float(r["success_rate"]) for r in rows],
+                        color=line.get_color(), lw=0.6, alpha=0.5)
     for i, bc in enumerate(args.bc):
         ax.axhline(bc, ls="--", lw=1, color=f"C{7 + i % 3}",
                    label=args.bc_label[i] if i < len(args.bc_label) else f"BC alone ({bc:.0f} %)")
