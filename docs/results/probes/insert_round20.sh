@@ -14,8 +14,8 @@
 #   docs/results/probes/insert_round20.sh resgcql [N]  sl_slot_res005_gcql05: sl_slot_res005 with the gripper CQL
 #                                                  penalty, whose early mistakes it executed without the margin
 #   docs/results/probes/insert_round20.sh seed N    sl_slot_margin002_sN and ibrl_slot_margin002_sN (two runs)
-#   docs/results/probes/insert_round20.sh step0     the warm start alone and its step-0 evaluation (one env step,
-#                                                  runs/probe20_diag/sl_step0[_gcql05]), without and with the
+#   docs/results/probes/insert_round20.sh step0 [N] the warm start alone and its step-0 evaluation (one env step,
+#                                                  runs/probe20_diag/sl_step0[_gcql05][_sN]), without and with the
 #                                                  gripper CQL penalty, for gripper_agreement.py
 set -euo pipefail
 cd "$(dirname "$0")/../../.."   # the repository root
@@ -39,8 +39,8 @@ case ${1:?stage: launch, rl, gcql, resgcql, seed or step0} in
       gcql) sl sl_slot_margin002_gcql05$sfx --agent proposal_margin=0.02 --agent gripper_cql_weight=0.5 & ;;
       resgcql) sl sl_slot_res005_gcql05$sfx --agent actor_update_after=1000 --agent actor_residual_scale=0.05 \
           --agent gripper_cql_weight=0.5 & ;;
-      step0) OUT=runs/probe20_diag STEPS=1 sl sl_step0 --agent proposal_margin=0.02
-        OUT=runs/probe20_diag STEPS=1 sl sl_step0_gcql05 --agent proposal_margin=0.02 --agent gripper_cql_weight=0.5 ;;
+      step0) OUT=runs/probe20_diag STEPS=1 sl sl_step0$sfx --agent proposal_margin=0.02
+        OUT=runs/probe20_diag STEPS=1 sl sl_step0_gcql05$sfx --agent proposal_margin=0.02 --agent gripper_cql_weight=0.5 ;;
       seed) sl sl_slot_margin002$sfx --agent proposal_margin=0.02 & ibrl ibrl_slot_margin002$sfx --agent proposal_margin=0.02 & ;;
     esac
     wait ;;
