@@ -38,6 +38,23 @@ def read_csv(path: Path) -> list[dict]:
         return [{k: _cell(k, v) for k, v in r.items()} for r in csv.DictReader(f)]
 
 
+def eval_success(path: Path) -> dict[int, float]:
+    """Evaluation success in % by env step, from an ``evals.csv`` (``EVAL_COLUMNS``, written by the training loop)."""
+    return {int(r["env_step"]): 100 * float(r["success_rate"]) for r in read_csv(path)}
+
+
+def eval_success_over_seeds(paths) -> tuple[list[int], list[list[float]]]:
+    """Evaluation success in % of several seeds' ``evals.csv`` (one row each) at the env steps all of them reached.
+
+    Pooling only the common steps keeps a seed mean from mixing in a run that stopped early (issue #9 probe tables).
+    """
+    curves = [eval_success(p) for p in paths]
+    steps = sorted(set.intersection(*(set(c) for c in curves))) if curves else []
+    if not steps:
+        raise ValueError(f"the runs {[str(p) for p in paths]} share no evaluation step")
+    return steps, [[c[k] for k in steps] for c in curves]
+
+
 class EpisodeLog:
     """Running success rate and episode length over the last ``window`` episodes (paper's curves: 20)."""
 

@@ -14,33 +14,32 @@ from pathlib import Path
 
 import numpy as np
 
-from simlauncher.rl.train_log import read_csv
+from simlauncher.rl.train_log import eval_success, eval_success_over_seeds, read_csv
 
 
 def table_row(label: str, run_dir: str, from_step: int) -> str:
-    evals = {int(float(r["env_step"])): float(r["success_rate"]) for r in read_csv(f"{run_dir}/evals.csv")}
+    evals = eval_success(f"{run_dir}/evals.csv")   # % by env step
     steps = sorted(evals)
     window = [evals[k] for k in steps if k >= from_step]
-    mean = f"{100 * sum(window) / len(window):.1f} % ({from_step}–{steps[-1]})" if window else "–"
-    first = next((str(k) for k in steps if evals[k] >= 1.0), "never")
+    mean = f"{sum(window) / len(window):.1f} % ({from_step}–{steps[-1]})" if window else "–"
+    first = next((str(k) for k in steps if evals[k] >= 100), "never")
     episodes = read_csv(f"{run_dir}/episodes.csv")
     wins = sum(int(float(e["success"])) for e in episodes)
     share = f"{wins} of {len(episodes)} ({100 * wins / max(1, len(episodes)):.0f} %)"
-    row = " ".join(str(round(100 * evals[k])) for k in steps)
-    return f"| {label} | {row} | {mean} | {round(100 * evals[steps[-1]])} % at {steps[-1]} | {first} | {share} |"
+    row = " ".join(str(round(evals[k])) for k in steps)
+    return f"| {label} | {row} | {mean} | {round(evals[steps[-1]])} % at {steps[-1]} | {first} | {share} |"
 
 
 def pooled_row(label: str, run_dirs: list[str], from_step: int) -> str:
-    curves = [{int(float(r["env_step"])): 100 * float(r["success_rate"]) for r in read_csv(f"{d}/evals.csv")}
-              for d in run_dirs]
-    steps = sorted(set.intersection(*(set(c) for c in curves)))
-    if not steps:
-        raise SystemExit(f"the runs {run_dirs} share no evaluation step")
-    success = np.array([[c[k] for k in steps] for c in curves])   # seeds × steps
+    try:
+        steps, success = eval_success_over_seeds([f"{d}/evals.csv" for d in run_dirs])
+    except ValueError as e:
+        raise SystemExit(str(e)) from None
+    success = np.array(success)   # seeds × steps
     in_window = np.array(steps) >= from_step
     window = success[:, in_window].mean(1) if in_window.any() else None
     mean = f"{window.mean():.1f} ± {window.std():.1f} % ({from_step}–{steps[-1]})" if window is not None else "–"
-    first = " / ".join(next((str(k) for k in steps if c[k] >= 100), "never") for c in curves)
+    first = " / ".join(next((str(k) for k, x in zip(steps, seed) if x >= 100), "never") for seed in success)
     episodes = [e for d in run_dirs for e in read_csv(f"{d}/episodes.csv") if float(e["env_step"]) <= steps[-1]]
     wins = sum(int(float(e["success"])) for e in episodes)
     share = f"{wins} of {len(episodes)} ({100 * wins / max(1, len(episodes)):.0f} %)"

@@ -16,16 +16,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from simlauncher.rl.train_log import read_csv
-
-
-def pooled_curve(paths: list[str]) -> tuple[list[int], np.ndarray]:
-    """Evaluation success in % of each seed (rows) at the steps all of ``paths`` reached (columns)."""
-    curves = [{int(r["env_step"]): 100 * float(r["success_rate"]) for r in read_csv(p)} for p in paths]
-    steps = sorted(set.intersection(*(set(c) for c in curves)))
-    if not steps:
-        raise SystemExit(f"the runs {paths} share no evaluation step; plot them one by one")
-    return steps, np.array([[c[k] for k in steps] for c in curves])
+from simlauncher.rl.train_log import eval_success, eval_success_over_seeds
 
 
 def main() -> None:
@@ -42,16 +33,19 @@ def main() -> None:
         if not path:
             raise SystemExit(f"expected LABEL=CSV, got {item!r}")
         paths = path.split(",")
-        steps, success = pooled_curve(paths)
+        try:
+            steps, success = eval_success_over_seeds(paths)
+        except ValueError as e:
+            raise SystemExit(f"{e}; plot them one by one") from None
+        success = np.array(success)   # seeds × steps
         if len(success) > 1:
             label = f"{label} (mean of {len(success)} seeds, band min–max)"
         (line,) = ax.plot(steps, success.mean(0), marker="o", ms=3, label=label)
         if len(success) > 1:
             ax.fill_between(steps, success.min(0), success.max(0), color=line.get_color(), alpha=0.15)
             for p in paths:   # each seed thin, so the steps that not every seed reached yet still show
-                rows = read_csv(p)
-                ax.plot([int(r["env_step"]) for r in rows], [100 * float(r["success_rate"]) for r in rows],
-                        color=line.get_color(), lw=0.6, alpha=0.5)
+                curve = eval_success(p)
+                ax.plot(list(curve), list(curve.values()), color=line.get_color(), lw=0.6, alpha=0.5)
     for i, bc in enumerate(args.bc):
         ax.axhline(bc, ls="--", lw=1, color=f"C{7 + i % 3}",
                    label=args.bc_label[i] if i < len(args.bc_label) else f"BC alone ({bc:.0f} %)")
