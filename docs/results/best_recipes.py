@@ -1,0 +1,144 @@
+"""Issue #9's goal, task by task, over the best recipe found for each (README "Where each task stands"), from the
+committed evaluation CSVs: the Table I analog (the step by which every SimLauncher seed has had a 100 % checkpoint,
+and each method's success there), success at 15 000 env steps and averaged over 3000-15 000 (mean ± std over the
+seeds that reached 15 000; 20 evaluation trials per checkpoint), and one panel per task.
+
+    .venv/bin/python docs/results/best_recipes.py --out docs/results/best_recipes.png
+
+Which runs feed each row, and the round of docs/results.md that made them, is ``RECIPES`` below. Runs that
+stopped before 15 000 are listed and left out of the numbers.
+"""
+import argparse
+from dataclasses import dataclass
+from pathlib import Path
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+from simlauncher.rl.train_log import eval_success, eval_success_over_seeds
+
+HERE = Path(__file__).parent
+BUDGET = 15_000      # env steps: issue #9's goal, 25 robot-minutes at 10 Hz
+WINDOW_FROM = 3000   # the averaging window's start used throughout docs/results.md
+GOAL = 95.0          # % evaluation success the goal asks of SimLauncher
+
+
+@dataclass(frozen=True)
+class Recipe:
+    """The runs behind one task's row."""
+    recipe: str                      # the agent settings, as `simlauncher train --agent` takes them
+    rounds: str                      # where docs/results.md describes the runs
+    bc_alone: float                  # % success of the launch sim-BC alone on the same 20 evaluation scenes
+    runs: dict[str, tuple[str, ...]]  # method → its seeds' evals.csv, relative to this folder
+    note: str = ""                   # what the CSVs do not hold, said in the task's row
+
+
+_PP, _DEX, _INS = "probes/launch_selection", "probes/dex_residual", "probes/insert_rl20"
+RECIPES = {
+    "pick_place": Recipe(
+        "proposal_margin=0.02, launch BC chosen by its D_real yield", "fourteenth round (RLPD: fifth round)", 95.0,
+        {"SimLauncher": (f"{_PP}/sl_launch_s1_margin002_seed0.evals.csv", f"{_PP}/sl_launch_s1_margin002_seed1.evals.csv"),
+         "IBRL": (f"{_PP}/ibrl_enc_s1_margin002_seed0.evals.csv",),
+         "RLPD": tuple(f"reduced_cpu_15k/{g}/pick_place/rlpd/seed{s}/evals.csv"
+                       for g, s in (("main", 0), ("baseline_seeds", 1), ("baseline_seeds", 2)))}),
+    "pick_insert": Recipe(
+        "proposal_margin=0.02, BC on latency-1 twin demos", "nineteenth and twentieth rounds", 90.0,
+        {"SimLauncher": tuple(f"{_INS}/sl_slot_margin002{s}.evals.csv" for s in ("", "_s1", "_s2")),
+         "IBRL": tuple(f"{_INS}/ibrl_slot_margin002{s}.evals.csv" for s in ("", "_s1", "_s2")),
+         "RLPD": (f"{_INS}/rlpd_slot.evals.csv",)},
+        "SimLauncher seed 1 reached 15 000 (85 %, 88.5 % averaged) and IBRL seed 1 14 000, but their CSVs past 8000 "
+        "were lost with the machine: insert_rl20/evals_before_restart.txt"),
+    "dex_grasp": Recipe(
+        "actor_residual_scale=0.05 actor_update_after=1000", "seventeenth round (IBRL, RLPD: sixteenth)", 80.0,
+        {"SimLauncher": tuple(f"{_DEX}/sl_dex_res005{s}.evals.csv" for s in ("", "_s1", "_s2")),
+         "IBRL": tuple(f"probes/dex_selection/ibrl_dex_margin002{s}.evals.csv" for s in ("", "_s1")),
+         "RLPD": ("probes/dex_selection/rlpd_dex.evals.csv",)}),
+}
+
+
+def complete_seeds(paths) -> tuple[list[Path], list[Path]]:
+    """The seeds' CSVs that reached the budget, and those that stopped before it."""
+    paths = [HERE / p for p in paths]
+    done = [p for p in paths if max(eval_success(p), default=-1) >= BUDGET]
+    return done, [p for p in paths if p not in done]
+
+
+def first_full_success(curve: dict[int, float]) -> int | None:
+    """The first env step with 20 of 20 evaluation trials, or None."""
+    return next((k for k in sorted(curve) if curve[k] >= 100), None)
+
+
+def mean_std(values) -> str:
+    return f"{np.mean(values):.1f} ± {np.std(values):.1f} %" if len(values) > 1 else f"{values[0]:.1f} %"
+
+
+def task_rows(task: str, recipe: Recipe) -> list[str]:
+    seeds = {m: complete_seeds(p) for m, p in recipe.runs.items()}
+    sl_firsts = [first_full_success(eval_success(p)) for p in seeds["SimLauncher"][0]]
+    by_step = None if None in sl_firsts else max(sl_firsts)   # every SimLauncher seed has had a 100 % checkpoint
+    rows = []
+    for method, (done, stopped) in seeds.items():
+        if not done:
+            rows.append(f"| {task} | {method} | 0 (stopped: {len(stopped)}) | – | – | – | – |")
+            continue
+        steps, success = eval_success_over_seeds(done)
+        success = np.array(success)
+        firsts = " / ".join(str(first_full_success(eval_success(p))) for p in done).replace("None", "never")
+        at_t = mean_std(success[:, steps.index(by_step)]) if by_step is not None else "–"
+        window = success[:, np.array(steps) >= WINDOW_FROM].mean(1)
+        n = f"{len(done)}" + (f" (+{len(stopped)} stopped, left out)" if stopped else "")
+        rows.append(f"| {task} | {method} | {n} | {firsts} | {at_t} | {mean_std(success[:, steps.index(BUDGET)])} "
+                    f"| {mean_std(window)} |")
+    t = "never" if by_step is None else str(by_step)
+    note = f"; {recipe.note}" if recipe.note else ""
+    return [f"| **{task}** (launch BC alone {recipe.bc_alone:.0f} %; `{recipe.recipe}`; {recipe.rounds}{note}) "
+            f"| | | | step {t} | | |"] + rows
+
+
+def plot(out: Path) -> None:
+    fig, axes = plt.subplots(1, len(RECIPES), figsize=(5 * len(RECIPES), 4.2), sharey=True)
+    for ax, (task, recipe) in zip(axes, RECIPES.items()):
+        for method, paths in recipe.runs.items():
+            done, stopped = complete_seeds(paths)
+            if not done:
+                continue
+            steps, success = eval_success_over_seeds(done)
+            success = np.array(success)
+            (line,) = ax.plot(steps, success.mean(0), marker="o", ms=3,
+                              label=f"{method} ({len(done)} seed{'s' if len(done) > 1 else ''})")
+            if len(done) > 1:
+                ax.fill_between(steps, success.min(0), success.max(0), color=line.get_color(), alpha=0.15)
+            for p in stopped:   # thin and dashed: what a stopped seed reached, outside the numbers
+                curve = eval_success(p)
+                ax.plot(list(curve), list(curve.values()), ls="--", lw=0.8, color=line.get_color(), alpha=0.6)
+        ax.axhline(recipe.bc_alone, ls="--", lw=1, color="C7", label=f"launch BC alone ({recipe.bc_alone:.0f} %)")
+        ax.axhline(GOAL, ls=":", lw=1, color="k", label=f"goal ({GOAL:.0f} %)")
+        ax.set(title=task, xlabel="env steps (10 Hz)", ylim=(0, 102))
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="lower right")
+    axes[0].set_ylabel("evaluation success % (20 trials)")
+    fig.suptitle("Each task's best recipe in `real`: mean over the seeds that reached 15 000 steps, band min–max, "
+                 "dashed: stopped seeds", fontsize=10)
+    fig.tight_layout()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=120)
+    print(f"wrote {out}")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--out", type=Path, help="also draw the three tasks' curves into this PNG")
+    args = ap.parse_args()
+    print("| task | method | seeds | first 100 % (per seed) | at the step by which every SimLauncher seed has had "
+          f"100 % | at {BUDGET} | mean {WINDOW_FROM}–{BUDGET} |")
+    print("|---|---|---|---|---|---|---|")
+    for task, recipe in RECIPES.items():
+        print("\n".join(task_rows(task, recipe)))
+    if args.out:
+        plot(args.out)
+
+
+if __name__ == "__main__":
+    main()
