@@ -44,12 +44,15 @@ RECIPES = {
          "RLPD": tuple(f"reduced_cpu_15k/{g}/pick_place/rlpd/seed{s}/evals.csv"
                        for g, s in (("main", 0), ("baseline_seeds", 1), ("baseline_seeds", 2)))}),
     "pick_insert": Recipe(
-        "proposal_margin=0.02, BC on latency-1 twin demos", "nineteenth and twentieth rounds", 90.0,
-        {"SimLauncher": tuple(f"{_INS}/sl_slot_margin002{s}.evals.csv" for s in ("", "_s1", "_s2")),
+        "proposal_margin=0.02 gripper_cql_weight=0.5, BC on latency-1 twin demos", "nineteenth and twentieth rounds",
+        90.0,
+        {"SimLauncher": tuple(f"{_INS}/sl_slot_margin002_gcql05{s}.evals.csv" for s in ("", "_s1", "_s2")),
+         "SimLauncher without the gripper penalty": tuple(f"{_INS}/sl_slot_margin002{s}.evals.csv"
+                                                          for s in ("", "_s1", "_s2")),
          "IBRL": tuple(f"{_INS}/ibrl_slot_margin002{s}.evals.csv" for s in ("", "_s1", "_s2")),
          "RLPD": (f"{_INS}/rlpd_slot.evals.csv",)},
-        "SimLauncher seed 1 reached 15 000 (85 %, 88.5 % averaged) and IBRL seed 1 14 000, but their CSVs past 8000 "
-        "were lost with the machine: insert_rl20/evals_before_restart.txt"),
+        "IBRL runs with the margin, not the gripper penalty; its seed 1 reached 14 000 (30 %) but the CSV past 8000 "
+        "was lost with the machine: insert_rl20/evals_before_restart.txt"),
     "dex_grasp": Recipe(
         "actor_residual_scale=0.05 actor_update_after=1000", "seventeenth round (IBRL, RLPD: sixteenth)", 80.0,
         {"SimLauncher": tuple(f"{_DEX}/sl_dex_res005{s}.evals.csv" for s in ("", "_s1", "_s2")),
