@@ -17,7 +17,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from simlauncher.rl.train_log import eval_success, eval_success_over_seeds
+from simlauncher.rl.train_log import eval_success, eval_success_over_seeds, first_full_success
 
 HERE = Path(__file__).parent
 BUDGET = 15_000      # env steps: issue #9's goal, 25 robot-minutes at 10 Hz
@@ -66,11 +66,6 @@ def complete_seeds(paths) -> tuple[list[Path], list[Path]]:
     paths = [HERE / p for p in paths]
     done = [p for p in paths if max(eval_success(p), default=-1) >= BUDGET]
     return done, [p for p in paths if p not in done]
-
-
-def first_full_success(curve: dict[int, float]) -> int | None:
-    """The first env step with 20 of 20 evaluation trials, or None."""
-    return next((k for k in sorted(curve) if curve[k] >= 100), None)
 
 
 def mean_std(values) -> str:

@@ -43,6 +43,11 @@ def eval_success(path: Path) -> dict[int, float]:
     return {int(r["env_step"]): 100 * float(r["success_rate"]) for r in read_csv(path)}
 
 
+def first_full_success(curve: dict[int, float]) -> int | None:
+    """The first env step of an :func:`eval_success` curve at 100 % (every evaluation trial succeeded), or None."""
+    return next((k for k in sorted(curve) if curve[k] >= 100), None)
+
+
 def eval_success_over_seeds(paths) -> tuple[list[int], list[list[float]]]:
     """Evaluation success in % of several seeds' ``evals.csv`` (one row each) at the env steps all of them reached.
 

@@ -1,7 +1,8 @@
 """Reading evaluation CSVs back, alone and pooled over seeds (the issue #9 probe tables and plots)."""
 import pytest
 
-from simlauncher.rl.train_log import EVAL_COLUMNS, eval_success, eval_success_over_seeds, write_csv_atomic
+from simlauncher.rl.train_log import (EVAL_COLUMNS, eval_success, eval_success_over_seeds, first_full_success,
+                                     write_csv_atomic)
 
 
 def _evals(path, rates):
@@ -29,3 +30,8 @@ def test_pooling_runs_without_a_common_step_is_an_error_that_names_them(tmp_path
         eval_success_over_seeds([_evals(tmp_path / "s0.csv", [0.5]), empty])
     with pytest.raises(ValueError, match="share no evaluation step"):
         eval_success_over_seeds([])
+
+
+def test_first_full_success_is_the_earliest_step_at_100_percent_or_none():
+    assert first_full_success({2000: 100.0, 0: 95.0, 1000: 100.0}) == 1000
+    assert first_full_success({0: 95.0, 1000: 99.9}) is None

@@ -14,7 +14,13 @@ from pathlib import Path
 
 import numpy as np
 
-from simlauncher.rl.train_log import eval_success, eval_success_over_seeds, read_csv
+from simlauncher.rl.train_log import eval_success, eval_success_over_seeds, first_full_success, read_csv
+
+
+def episode_share(episodes: list[dict]) -> str:
+    """The training episodes' successes, as "W of N (P %)"."""
+    wins = sum(int(float(e["success"])) for e in episodes)
+    return f"{wins} of {len(episodes)} ({100 * wins / max(1, len(episodes)):.0f} %)"
 
 
 def table_row(label: str, run_dir: str, from_step: int) -> str:
@@ -22,10 +28,9 @@ def table_row(label: str, run_dir: str, from_step: int) -> str:
     steps = sorted(evals)
     window = [evals[k] for k in steps if k >= from_step]
     mean = f"{sum(window) / len(window):.1f} % ({from_step}–{steps[-1]})" if window else "–"
-    first = next((str(k) for k in steps if evals[k] >= 100), "never")
-    episodes = read_csv(f"{run_dir}/episodes.csv")
-    wins = sum(int(float(e["success"])) for e in episodes)
-    share = f"{wins} of {len(episodes)} ({100 * wins / max(1, len(episodes)):.0f} %)"
+    first = first_full_success(evals)
+    first = "never" if first is None else str(first)
+    share = episode_share(read_csv(f"{run_dir}/episodes.csv"))
     row = " ".join(str(round(evals[k])) for k in steps)
     return f"| {label} | {row} | {mean} | {round(evals[steps[-1]])} % at {steps[-1]} | {first} | {share} |"
 
@@ -39,10 +44,9 @@ def pooled_row(label: str, run_dirs: list[str], from_step: int) -> str:
     in_window = np.array(steps) >= from_step
     window = success[:, in_window].mean(1) if in_window.any() else None
     mean = f"{window.mean():.1f} ± {window.std():.1f} % ({from_step}–{steps[-1]})" if window is not None else "–"
-    first = " / ".join(next((str(k) for k, x in zip(steps, seed) if x >= 100), "never") for seed in success)
-    episodes = [e for d in run_dirs for e in read_csv(f"{d}/episodes.csv") if float(e["env_step"]) <= steps[-1]]
-    wins = sum(int(float(e["success"])) for e in episodes)
-    share = f"{wins} of {len(episodes)} ({100 * wins / max(1, len(episodes)):.0f} %)"
+    first = " / ".join(str(first_full_success(dict(zip(steps, seed)))) for seed in success).replace("None", "never")
+    share = episode_share([e for d in run_dirs for e in read_csv(f"{d}/episodes.csv")
+                           if float(e["env_step"]) <= steps[-1]])
     row = " ".join(f"{m:.0f}" for m in success.mean(0))
     last = f"{success[:, -1].mean():.1f} ± {success[:, -1].std():.1f} % at {steps[-1]}"
     return f"| {label} ({len(run_dirs)} seeds) | {row} | {mean} | {last} | {first} | {share} |"
