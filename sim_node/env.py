@@ -63,6 +63,28 @@ class EnvConfig:
     """Multisampling of the RGB pass: None = the MJCF's 4 (what pre-training saw); 0 makes RGB ~3x cheaper, aliased."""
     render_masks: bool = True
     """Render the ground-truth masks with the images (False: ``obs["masks"]`` is empty; ~25 % cheaper step)."""
+    object_start_scale: float = 1.0
+    """Half-width of the object's start square as a multiple of the task's ``rand_xy`` (sim_node.tasks). > 1 draws
+    the twin's demo scenes beyond the square the evaluation (and the `real` world) uses, so that square's edges lie
+    inside what a BC trained on them has seen (pick_insert's launch BC fails mostly on the edges: docs/results.md,
+    "Twenty-first round")."""
+
+    def __post_init__(self) -> None:
+        if not (np.isfinite(self.object_start_scale) and self.object_start_scale > 0):
+            raise ValueError(f"object_start_scale must be a finite number > 0, got {self.object_start_scale}")
+
+
+def _object_xy_option(options: dict | None) -> np.ndarray | None:
+    """``reset(options=...)``'s object start, checked: two finite numbers, or None when not given."""
+    unknown = set(options or {}) - {"object_xy"}
+    if unknown:
+        raise ValueError(f"reset options {sorted(unknown)} are not known; the only one is 'object_xy': (x, y) in metres")
+    if not options or options.get("object_xy") is None:
+        return None
+    xy = np.asarray(options["object_xy"], dtype=float)
+    if xy.shape != (2,) or not np.all(np.isfinite(xy)):
+        raise ValueError(f"reset option object_xy must be two finite numbers (x, y) in metres, got {options['object_xy']!r}")
+    return xy
 
 
 def _camera_jitter_rotation(rng, deg: float) -> np.ndarray:
@@ -210,16 +232,21 @@ class SimLauncherEnv(gym.Env):
 
     # --- reset -------------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
+        """Gymnasium reset. ``options={"object_xy": (x, y)}`` places the object there (metres, world frame)
+        instead of drawing it from the start square; the rest of the scene is the seed's as without it (the
+        draw is still made), so a probe can sweep the object over a grid with everything else fixed."""
         if seed is not None:
             self._rng = np.random.default_rng(seed)
-        self._reset_internal(self._rng)
+        self._reset_internal(self._rng, _object_xy_option(options))
         return self._observation(), self._info(False)
 
-    def _reset_internal(self, rng: np.random.Generator) -> None:
+    def _reset_internal(self, rng: np.random.Generator, object_xy: np.ndarray | None = None) -> None:
         m, d = self.model, self.data
         mujoco.mj_resetData(m, d)
         d.qpos[self.arm_qadr] = mjcf.PANDA_HOME
-        xy = np.asarray(self.logic.nominal_xy) + rng.uniform(-self.logic.rand_xy, self.logic.rand_xy, 2)
+        r = self.logic.rand_xy * self.cfg.object_start_scale
+        xy = np.asarray(self.logic.nominal_xy) + rng.uniform(-r, r, 2)
+        xy = xy if object_xy is None else object_xy
         q = self.obj_qadr
         z0 = m.body_pos[self.obj_body][2]
         d.qpos[q:q + 3] = (xy[0], xy[1], z0)

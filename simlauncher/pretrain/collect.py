@@ -11,6 +11,7 @@ Both use ``workers`` spawn processes, each with its own env (and renderer).
 """
 from __future__ import annotations
 
+import math
 import multiprocessing as mp
 import shutil
 from dataclasses import dataclass
@@ -19,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from simlauncher.masking import apply_mask
-from simlauncher.pretrain.envs import resolve_factory
+from simlauncher.pretrain.envs import default_env_factory, resolve_factory
 from simlauncher.pretrain.episodes import SimEpisode, run_episode, write_episode_bag
 
 
@@ -56,6 +57,16 @@ class CollectConfig:
     """'module:function' env factory; empty = sim_node.env.SimLauncherEnv."""
     expert_factory: str = ""
     """'module:function(env, task, rng, human_like) -> act(obs)'; empty = sim_node.expert.ScriptedExpert."""
+    object_start_scale: float = 1.0
+    """Draw the object's start in a square this many times the task's (sim_node.env.EnvConfig.object_start_scale):
+    > 1 puts demos beyond the edges of the square the evaluation and `real` use. 1: the task's square."""
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.object_start_scale) and self.object_start_scale > 0):
+            raise ValueError(f"object_start_scale must be a finite number > 0, got {self.object_start_scale}")
+        if self.object_start_scale != 1.0 and self.env_factory:
+            raise ValueError("object_start_scale sets the default sim env's start square; a custom env_factory "
+                             f"({self.env_factory!r}) must set its own, so leave object_start_scale at 1")
 
 
 @dataclass(frozen=True)
@@ -109,12 +120,22 @@ def _noise(cfg: CollectConfig, seed: int):
     return perturb
 
 
+def _collect_env(cfg: CollectConfig):
+    """The rollout env (no rendering: ``pretrain render`` draws the images later, from the stored states)."""
+    if cfg.object_start_scale == 1.0:
+        return resolve_factory(cfg.env_factory)(cfg.task, profile=cfg.profile, render=False, seed=cfg.seed)
+    from sim_node.env import EnvConfig
+
+    return default_env_factory(cfg.task, profile=cfg.profile, render=False, seed=cfg.seed,
+                               config=EnvConfig(object_start_scale=cfg.object_start_scale))
+
+
 def _collect_worker(args) -> tuple[list[str], int, int]:
     cfg, out_dir, indices, stop_after = args
     import torch
 
     torch.set_num_threads(1)
-    env = resolve_factory(cfg.env_factory)(cfg.task, profile=cfg.profile, render=False, seed=cfg.seed)
+    env = _collect_env(cfg)
     state_policy = None
     if cfg.source not in ("expert", "expert_human"):
         from simlauncher.pretrain.state_train import load_state_policy
@@ -133,6 +154,8 @@ def _collect_worker(args) -> tuple[list[str], int, int]:
             meta["action_noise"] = cfg.action_noise
         if cfg.expert_factory:
             meta["expert_factory"] = cfg.expert_factory
+        if cfg.object_start_scale != 1.0:
+            meta["object_start_scale"] = cfg.object_start_scale
         ep = run_episode(env, cfg.task, act, seed, meta, perturb=_noise(cfg, seed))
         if cfg.success_only and not ep.success:
             failed += 1

@@ -112,3 +112,14 @@ def test_dart_collection_stores_the_expert_label_of_the_perturbed_trajectory(tmp
     for state, label in zip(dart.sim_states[:-1], dart.actions):
         env.set_state(state)  # every stored action is the expert's at the state the noisy rollout reached
         np.testing.assert_array_equal(label, toy_env.expert_action(env))
+
+
+def test_collect_with_a_wider_start_square_records_it_and_refuses_a_custom_env(tmp_path):
+    cfg = CollectConfig(task="pick_insert", episodes=1, workers=1, success_only=False, expert_approach="funnel_slot",
+                        object_start_scale=1.25)
+    collect_demos(cfg, tmp_path / "wide")
+    assert SimEpisode.load(tmp_path / "wide" / "ep_000000", "pick_insert").meta["object_start_scale"] == 1.25
+    with pytest.raises(ValueError, match="custom env_factory"):
+        CollectConfig(object_start_scale=1.25, **TOY)
+    with pytest.raises(ValueError, match="object_start_scale"):
+        CollectConfig(object_start_scale=float("nan"))

@@ -229,3 +229,39 @@ def test_a_diverged_physics_step_truncates_the_episode():
     assert info["sim_unstable"] and truncated and not terminated and reward == 0.0
     _, _, _, truncated, info = env.step(np.zeros(4, np.float32))
     assert not info["sim_unstable"]
+
+
+def test_reset_places_the_object_where_asked_and_keeps_the_rest_of_the_seeds_scene():
+    env = SimLauncherEnv("pick_insert", profile="real", render=False, seed=0, camera_jitter=(0.02, 2.0))
+    env.reset(seed=3)
+    drawn, cams = env.scene_state(), env.model.cam_pos.copy()
+    env.reset(seed=3, options={"object_xy": (0.43, -0.05)})
+    placed = env.scene_state()
+    np.testing.assert_array_equal(env.model.cam_pos, cams)   # the cameras are the seed's draw either way
+    env.reset(seed=4)
+    assert not np.allclose(env.model.cam_pos, cams), "the jitter must differ between seeds for the check to mean much"
+    env.reset(seed=3, options={"object_xy": (0.43, -0.05)})
+    np.testing.assert_allclose(placed.obj_init[:2], (0.43, -0.05), atol=2e-3)   # settles where it was put
+    assert not np.allclose(drawn.obj_init[:2], (0.43, -0.05), atol=1e-2)
+    for bad in ({"object_xy": (0.4, float("nan"))}, {"object_xy": (0.4,)}, {"obj_xy": (0.4, 0.0)}):
+        with pytest.raises(ValueError, match="object_xy"):
+            env.reset(seed=3, options=bad)
+
+
+def test_object_start_scale_widens_the_start_square_and_rejects_nonsense():
+    from sim_node.env import EnvConfig
+
+    def offsets(scale):
+        env = SimLauncherEnv("pick_insert", render=False, seed=0, config=EnvConfig(object_start_scale=scale))
+        starts = []
+        for seed in range(12):
+            env.reset(seed=seed)
+            starts.append(env.scene_state().obj_init[:2])
+        return np.abs(np.array(starts) - env.logic.nominal_xy).max(), env.logic.rand_xy
+
+    plain, r = offsets(1.0)
+    wide, _ = offsets(2.0)
+    assert plain <= r + 2e-3 < wide <= 2 * r + 2e-3   # the same draws, twice as far from the centre
+    for bad in (0.0, -1.0, float("inf")):
+        with pytest.raises(ValueError, match="object_start_scale"):
+            EnvConfig(object_start_scale=bad)

@@ -31,9 +31,9 @@ def closed_early(rec: dict) -> bool:
     return (rec["first_close_height_cm"] or 0) > EARLY_CLOSE_CM
 
 
-def trace_trial(env, act, seed: int) -> dict:
-    """One evaluation episode with its stage trace."""
-    obs, _ = env.reset(seed=seed)
+def trace_trial(env, act, seed: int, options: dict | None = None) -> dict:
+    """One evaluation episode with its stage trace (``options``: the env's reset options)."""
+    obs, _ = env.reset(seed=seed, options=options)
     rec = {"seed": seed, "max_stage": 0, "grasps": 0, "first_grasp_step": None, "first_close_height_cm": None, "steps": 0}
     gripper = env.logic.name != "dex_grasp"
     held, done, info, term = False, False, {}, False

@@ -14,6 +14,8 @@
 #   docs/results/probes/insert_round20.sh resgcql [N]  sl_slot_res005_gcql05: sl_slot_res005 with the gripper CQL
 #                                                  penalty, whose early mistakes it executed without the margin
 #   docs/results/probes/insert_round20.sh seed N    sl_slot_margin002_sN and ibrl_slot_margin002_sN (two runs)
+#   docs/results/probes/insert_round20.sh ibrl N    ibrl_slot_margin002_sN alone (IBRL's seeds 1-2)
+#   docs/results/probes/insert_round20.sh rlpd N    rlpd_slot_sN alone (RLPD's seeds 1-2)
 #   docs/results/probes/insert_round20.sh step0 [N] the warm start alone and its step-0 evaluation (one env step,
 #                                                  runs/probe20_diag/sl_step0[_gcql05][_sN]), without and with the
 #                                                  gripper CQL penalty, for gripper_agreement.py
@@ -23,10 +25,10 @@ export MUJOCO_GL=egl OMP_NUM_THREADS=1
 D=runs/exp/pick_insert; S=runs/exp/pick_insert_sel19; BC=$D/bc_slotlat128_s0/bc_policy.rec
 export OUT=runs/probe20 TASK=pick_insert IMAGE_SIZE=128 SIM=$D/dslot_lat1_128 STEPS=15000
 run() { docs/results/probes/warm_probe_run.sh "$@" --agent gripper_epsilon=0.1 --eval-every 1000; }
-case ${1:?stage: launch, rl, gcql, resgcql, seed or step0} in
+case ${1:?stage: launch, rl, gcql, resgcql, seed, ibrl, rlpd or step0} in
   launch) HUMAN=$D/human0_funnel128 TAG=slot NO_RL=1 docs/results/probes/launch_round.sh $S \
             $BC $D/bc_slotlat128_s1/bc_policy.rec ;;
-  rl|gcql|resgcql|seed|step0) n=${2:-0}; sfx=$([ "$n" = 0 ] || echo _s$n); export SEED=$n
+  rl|gcql|resgcql|seed|ibrl|rlpd|step0) n=${2:-0}; sfx=$([ "$n" = 0 ] || echo _s$n); export SEED=$n
     # the launch BC must be the one the selection chose (candidate 0); a rerun that chose otherwise stops here
     grep -q '^chosen: candidate 0' $S/selection.log || { echo "the selection did not choose candidate 0; see $S/selection.log" >&2; exit 1; }
     sl() { BC=$BC REAL="$S/sel_0/*" run "$@"; }
@@ -41,9 +43,11 @@ case ${1:?stage: launch, rl, gcql, resgcql, seed or step0} in
           --agent gripper_cql_weight=0.5 & ;;
       step0) OUT=runs/probe20_diag STEPS=1 sl sl_step0$sfx --agent proposal_margin=0.02
         OUT=runs/probe20_diag STEPS=1 sl sl_step0_gcql05$sfx --agent proposal_margin=0.02 --agent gripper_cql_weight=0.5 ;;
+      ibrl) ibrl ibrl_slot_margin002$sfx --agent proposal_margin=0.02 & ;;
+      rlpd) METHOD=rlpd BC=$BC REAL="$D/human0_funnel128/*" run rlpd_slot$sfx & ;;
       seed) sl sl_slot_margin002$sfx --agent proposal_margin=0.02 & ibrl ibrl_slot_margin002$sfx --agent proposal_margin=0.02 & ;;
     esac
     wait ;;
-  *) echo "unknown stage $1 (launch, rl, gcql, resgcql, seed or step0)" >&2; exit 2 ;;
+  *) echo "unknown stage $1 (launch, rl, gcql, resgcql, seed, ibrl, rlpd or step0)" >&2; exit 2 ;;
 esac
 echo ROUND20_DONE "$@"
