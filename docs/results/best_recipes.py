@@ -17,7 +17,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from simlauncher.rl.train_log import eval_success, eval_success_over_seeds, first_full_success
+from simlauncher.rl.train_log import common_steps, eval_success, first_full_success
 
 HERE = Path(__file__).parent
 BUDGET = 15_000      # env steps: issue #9's goal, 25 robot-minutes at 10 Hz
@@ -61,11 +61,31 @@ RECIPES = {
 }
 
 
-def complete_seeds(paths) -> tuple[list[Path], list[Path]]:
-    """The seeds' CSVs that reached the budget, and those that stopped before it."""
-    paths = [HERE / p for p in paths]
-    done = [p for p in paths if max(eval_success(p), default=-1) >= BUDGET]
-    return done, [p for p in paths if p not in done]
+@dataclass(frozen=True)
+class MethodCurves:
+    """One method's evaluation curves over its seeds, read once: the seeds that reached the budget (pooled at
+    their common steps) and those that stopped before it (drawn, not counted)."""
+    done: list[dict[int, float]]      # per complete seed: env step → % success
+    stopped: list[dict[int, float]]
+    steps: list[int]                  # the complete seeds' common steps
+    success: np.ndarray               # [seed, step] % success at those steps
+
+    @classmethod
+    def read(cls, paths) -> "MethodCurves":
+        curves = [eval_success(HERE / p) for p in paths]
+        done = [c for c in curves if max(c, default=-1) >= BUDGET]
+        stopped = [c for c in curves if max(c, default=-1) < BUDGET]
+        if not done:
+            return cls(done, stopped, [], np.zeros((0, 0)))
+        steps, success = common_steps(done)
+        return cls(done, stopped, steps, np.array(success))
+
+    def firsts(self) -> list[int | None]:
+        """Each complete seed's first step at 100 %."""
+        return [first_full_success(c) for c in self.done]
+
+    def at(self, step: int) -> np.ndarray:
+        return self.success[:, self.steps.index(step)]
 
 
 def mean_std(values) -> str:
@@ -73,22 +93,19 @@ def mean_std(values) -> str:
 
 
 def task_rows(task: str, recipe: Recipe) -> list[str]:
-    seeds = {m: complete_seeds(p) for m, p in recipe.runs.items()}
-    sl_firsts = [first_full_success(eval_success(p)) for p in seeds["SimLauncher"][0]]
+    methods = {m: MethodCurves.read(p) for m, p in recipe.runs.items()}
+    sl_firsts = methods["SimLauncher"].firsts()
     by_step = None if None in sl_firsts else max(sl_firsts)   # every SimLauncher seed has had a 100 % checkpoint
     rows = []
-    for method, (done, stopped) in seeds.items():
-        if not done:
-            rows.append(f"| {task} | {method} | 0 (stopped: {len(stopped)}) | – | – | – | – |")
+    for method, c in methods.items():
+        if not c.done:
+            rows.append(f"| {task} | {method} | 0 (stopped: {len(c.stopped)}) | – | – | – | – |")
             continue
-        steps, success = eval_success_over_seeds(done)
-        success = np.array(success)
-        firsts = " / ".join(str(first_full_success(eval_success(p))) for p in done).replace("None", "never")
-        at_t = mean_std(success[:, steps.index(by_step)]) if by_step is not None else "–"
-        window = success[:, np.array(steps) >= WINDOW_FROM].mean(1)
-        n = f"{len(done)}" + (f" (+{len(stopped)} stopped, left out)" if stopped else "")
-        rows.append(f"| {task} | {method} | {n} | {firsts} | {at_t} | {mean_std(success[:, steps.index(BUDGET)])} "
-                    f"| {mean_std(window)} |")
+        firsts = " / ".join(str(f) for f in c.firsts()).replace("None", "never")
+        at_t = mean_std(c.at(by_step)) if by_step is not None else "–"
+        window = c.success[:, np.array(c.steps) >= WINDOW_FROM].mean(1)
+        n = f"{len(c.done)}" + (f" (+{len(c.stopped)} stopped, left out)" if c.stopped else "")
+        rows.append(f"| {task} | {method} | {n} | {firsts} | {at_t} | {mean_std(c.at(BUDGET))} | {mean_std(window)} |")
     t = "never" if by_step is None else str(by_step)
     note = f"; {recipe.note}" if recipe.note else ""
     return [f"| **{task}** (launch BC alone {recipe.bc_alone:.0f} %; `{recipe.recipe}`; {recipe.rounds}{note}) "
@@ -99,17 +116,15 @@ def plot(out: Path) -> None:
     fig, axes = plt.subplots(1, len(RECIPES), figsize=(5 * len(RECIPES), 4.2), sharey=True)
     for ax, (task, recipe) in zip(axes, RECIPES.items()):
         for method, paths in recipe.runs.items():
-            done, stopped = complete_seeds(paths)
-            if not done:
+            c = MethodCurves.read(paths)
+            if not c.done:
                 continue
-            steps, success = eval_success_over_seeds(done)
-            success = np.array(success)
-            (line,) = ax.plot(steps, success.mean(0), marker="o", ms=3,
-                              label=f"{method} ({len(done)} seed{'s' if len(done) > 1 else ''})")
-            if len(done) > 1:
-                ax.fill_between(steps, success.min(0), success.max(0), color=line.get_color(), alpha=0.15)
-            for p in stopped:   # thin and dashed: what a stopped seed reached, outside the numbers
-                curve = eval_success(p)
+            n = len(c.done)
+            (line,) = ax.plot(c.steps, c.success.mean(0), marker="o", ms=3,
+                              label=f"{method} ({n} seed{'s' if n > 1 else ''})")
+            if n > 1:
+                ax.fill_between(c.steps, c.success.min(0), c.success.max(0), color=line.get_color(), alpha=0.15)
+            for curve in c.stopped:   # thin and dashed: what a stopped seed reached, outside the numbers
                 ax.plot(list(curve), list(curve.values()), ls="--", lw=0.8, color=line.get_color(), alpha=0.6)
         ax.axhline(recipe.bc_alone, ls="--", lw=1, color="C7", label=f"launch BC alone ({recipe.bc_alone:.0f} %)")
         ax.axhline(GOAL, ls=":", lw=1, color="k", label=f"goal ({GOAL:.0f} %)")

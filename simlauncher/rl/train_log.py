@@ -53,10 +53,17 @@ def eval_success_over_seeds(paths) -> tuple[list[int], list[list[float]]]:
 
     Pooling only the common steps keeps a seed mean from mixing in a run that stopped early (issue #9 probe tables).
     """
-    curves = [eval_success(p) for p in paths]
+    try:
+        return common_steps([eval_success(p) for p in paths])
+    except ValueError:
+        raise ValueError(f"the runs {[str(p) for p in paths]} share no evaluation step") from None
+
+
+def common_steps(curves: list[dict[int, float]]) -> tuple[list[int], list[list[float]]]:
+    """``eval_success`` curves (step → %) pooled at the steps every one of them has: (steps, [curve][step])."""
     steps = sorted(set.intersection(*(set(c) for c in curves))) if curves else []
     if not steps:
-        raise ValueError(f"the runs {[str(p) for p in paths]} share no evaluation step")
+        raise ValueError("the curves share no evaluation step")
     return steps, [[c[k] for k in steps] for c in curves]
 
 
