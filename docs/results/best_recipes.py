@@ -44,15 +44,14 @@ RECIPES = {
          "RLPD": tuple(f"reduced_cpu_15k/{g}/pick_place/rlpd/seed{s}/evals.csv"
                        for g, s in (("main", 0), ("baseline_seeds", 1), ("baseline_seeds", 2)))}),
     "pick_insert": Recipe(
-        "proposal_margin=0.02 gripper_cql_weight=0.5, BC on latency-1 twin demos", "nineteenth and twentieth rounds",
+        "proposal_margin=0.02 gripper_cql_weight=0.5, BC on latency-1 twin demos", "nineteenth to twenty-first rounds",
         90.0,
         {"SimLauncher": tuple(f"{_INS}/sl_slot_margin002_gcql05{s}.evals.csv" for s in ("", "_s1", "_s2")),
          "SimLauncher without the gripper penalty": tuple(f"{_INS}/sl_slot_margin002{s}.evals.csv"
                                                           for s in ("", "_s1", "_s2")),
          "IBRL": tuple(f"{_INS}/ibrl_slot_margin002{s}.evals.csv" for s in ("", "_s1", "_s2")),
-         "RLPD": (f"{_INS}/rlpd_slot.evals.csv",)},
-        "IBRL runs with the margin, not the gripper penalty; its seed 1 reached 14 000 (30 %) but the CSV past 8000 "
-        "was lost with the machine: insert_rl20/evals_before_restart.txt"),
+         "RLPD": tuple(f"{_INS}/rlpd_slot{s}.evals.csv" for s in ("", "_s1", "_s2"))},
+        "IBRL runs with the margin, not the gripper penalty; IBRL seed 1 was resumed at 2000 (twenty-first round)"),
     "dex_grasp": Recipe(
         "actor_residual_scale=0.05 actor_update_after=1000", "seventeenth round (IBRL, RLPD: sixteenth)", 80.0,
         {"SimLauncher": tuple(f"{_DEX}/sl_dex_res005{s}.evals.csv" for s in ("", "_s1", "_s2")),

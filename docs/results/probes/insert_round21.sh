@@ -10,6 +10,7 @@
 #     evalwide_S     that BC alone on the 20 evaluation scenes in `real` (pretrain eval)
 #     grid_KIND_S    start_grid.py over the task's square in `real` for a BC export: KIND wide (this round's) or
 #                    lat (the twentieth round's launch candidates, bc_slotlat128_S)
+#     plot           redraw insert_rl20/evals.png from the committed CSVs of the twentieth and twenty-first rounds
 set -euo pipefail
 cd "$(dirname "$0")/../../.."   # the repository root
 export MUJOCO_GL=egl OMP_NUM_THREADS=1
@@ -31,6 +32,14 @@ for stage in "$@"; do case $stage in
     case $kind in wide) R=$D/bc_slotlatwide128_s$s ;; lat) R=$D/bc_slotlat128_s$s ;; esac
     .venv/bin/python docs/results/probes/start_grid.py $R/bc_policy.rec --task pick_insert --profile real --n 6 \
       --out $OUTD/start_grid_${kind}_s$s.png --json $OUTD/start_grid_${kind}_s$s.json ;;
-  *) echo "unknown stage $stage (dwide, bcwide_S, evalwide_S, grid_wide_S, grid_lat_S)" >&2; exit 2 ;;
+  plot) I=docs/results/probes/insert_rl20; seeds() { echo "$I/$1.evals.csv,$I/$1_s1.evals.csv,$I/$1_s2.evals.csv"; }
+    .venv/bin/python docs/results/probes/plot_probe_evals.py "SimLauncher, margin 0.02=$(seeds sl_slot_margin002)" \
+      "SimLauncher, margin + gripper CQL 0.5=$(seeds sl_slot_margin002_gcql05)" \
+      "SimLauncher, residual 0.05=$I/sl_slot_res005.evals.csv" \
+      "SimLauncher, residual 0.05 + gripper CQL 0.5=$I/sl_slot_res005_gcql05.evals.csv" \
+      "IBRL, margin 0.02=$(seeds ibrl_slot_margin002)" "RLPD=$(seeds rlpd_slot)" \
+      --bc 90 --bc-label "launch sim-BC alone (18/20)" --bc 10 --bc-label "IBRL's human-BC head alone (2/20)" \
+      --title "pick_insert, twentieth and twenty-first rounds: evaluation success (20 trials)" --out $I/evals.png ;;
+  *) echo "unknown stage $stage (dwide, bcwide_S, evalwide_S, grid_wide_S, grid_lat_S, plot)" >&2; exit 2 ;;
 esac; done
 echo ROUND21_DONE "$@"
