@@ -53,8 +53,9 @@ def eval_success_over_seeds(paths) -> tuple[list[int], list[list[float]]]:
 
     Pooling only the common steps keeps a seed mean from mixing in a run that stopped early (issue #9 probe tables).
     """
+    curves = [eval_success(p) for p in paths]   # a malformed CSV raises its own error here
     try:
-        return common_steps([eval_success(p) for p in paths])
+        return common_steps(curves)
     except ValueError:
         raise ValueError(f"the runs {[str(p) for p in paths]} share no evaluation step") from None
 
