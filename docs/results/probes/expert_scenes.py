@@ -24,9 +24,8 @@ def main() -> None:
     for k in range(args.trials):
         seed = eval_scene_seed(k)
         expert = ScriptedExpert(args.task, rng=np.random.default_rng(seed), approach=args.approach)
-        env.reset(seed=seed)
-        start = env.scene_state().obj_init[:2]
         success, steps = run_episode(env, expert, seed=seed)
+        start = env.scene_state().obj_init[:2]   # the start the episode's reset drew
         ok += success
         print(f"scene {seed}: object at ({start[0]:.3f}, {start[1]:.3f}) success {int(success)} steps {steps}")
     print(f"{ok} of {args.trials} scenes succeeded ({args.task}, {args.profile}, {args.approach})")

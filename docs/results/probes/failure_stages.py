@@ -57,10 +57,16 @@ def trace_trial(env, act, seed: int, options: dict | None = None) -> dict:
     return rec
 
 
-def probe_run(path: str, trials: int, bc: bool) -> dict:
+def run_policy(path: str, bc: bool):
+    """A training run's latest checkpoint, its deterministic ``act(obs)`` (the agent, or with ``bc`` its BC policy
+    through the same observation path) and its evaluation env."""
     run = load_checkpointed_run(path)
-    env = run.env_factory(EVAL_SEED)
     act = (lambda obs: run.bc.act(obs_to_state(obs, run.ext)[None])[0]) if bc else run.eval_act
+    return run, act, run.env_factory(EVAL_SEED)
+
+
+def probe_run(path: str, trials: int, bc: bool) -> dict:
+    run, act, env = run_policy(path, bc)
     recs = [trace_trial(env, act, eval_scene_seed(k)) for k in range(trials)]
     if hasattr(env, "close"):
         env.close()

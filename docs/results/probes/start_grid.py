@@ -23,9 +23,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 import torch
 
-from failure_stages import trace_trial   # the sibling probe: one traced episode
+from failure_stages import run_policy, trace_trial   # the sibling probe: a run's policy, one traced episode
 from simlauncher.rl.evaluation import EVAL_SEED, eval_scene_seed
-from simlauncher.rl.train_loop import load_checkpointed_run, obs_to_state
 
 GRID_SEED = 777   # cell k's scene seed is eval_scene_seed(k, GRID_SEED): away from the evaluation scenes' base
 
@@ -45,9 +44,8 @@ def policy_and_env(source: str, bc: bool, task: str, profile: str):
 
         env = SimLauncherEnv(task, profile=profile, image_size=128, render=True, seed=EVAL_SEED)
         return eval_actor(EvalConfig(policy=source, kind="bc", task=task)), env
-    run = load_checkpointed_run(source)
-    act = (lambda obs: run.bc.act(obs_to_state(obs, run.ext)[None])[0]) if bc else run.eval_act
-    return act, run.env_factory(EVAL_SEED)
+    _, act, env = run_policy(source, bc)
+    return act, env
 
 
 def probe_grid(act, env, n: int) -> tuple[list[dict], np.ndarray]:
