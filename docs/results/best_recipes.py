@@ -38,11 +38,15 @@ class Recipe:
 _PP, _DEX, _INS = "probes/launch_selection", "probes/dex_residual", "probes/insert_rl20"
 RECIPES = {
     "pick_place": Recipe(
-        "proposal_margin=0.02, launch BC chosen by its D_real yield", "fourteenth round (RLPD: fifth round)", 95.0,
-        {"SimLauncher": (f"{_PP}/sl_launch_s1_margin002_seed0.evals.csv", f"{_PP}/sl_launch_s1_margin002_seed1.evals.csv"),
-         "IBRL": (f"{_PP}/ibrl_enc_s1_margin002_seed0.evals.csv",),
-         "RLPD": tuple(f"reduced_cpu_15k/{g}/pick_place/rlpd/seed{s}/evals.csv"
-                       for g, s in (("main", 0), ("baseline_seeds", 1), ("baseline_seeds", 2)))}),
+        "proposal_margin=0.02, launch BC chosen by its D_real yield", "fourteenth and twenty-second rounds", 95.0,
+        {"SimLauncher": tuple(f"{_PP}/sl_launch_s1_margin002_seed{s}.evals.csv" for s in range(3)),
+         "IBRL": tuple(f"{_PP}/ibrl_enc_s1_margin002_seed{s}.evals.csv" for s in range(3)),
+         "RLPD": tuple(f"{_PP}/rlpd_enc_s1_seed{s}.evals.csv" for s in range(2)),
+         "RLPD on the shipped BC's encoder (fifth round)": tuple(
+             f"reduced_cpu_15k/{g}/pick_place/rlpd/seed{s}/evals.csv"
+             for g, s in (("main", 0), ("baseline_seeds", 1), ("baseline_seeds", 2)))},
+        "SimLauncher seed 2, IBRL seeds 1-2 and RLPD on the same encoder ran on rebuilt inputs that reproduce every "
+        "recorded check (twenty-second round)"),
     "pick_insert": Recipe(
         "proposal_margin=0.02 gripper_cql_weight=0.5, BC on latency-1 twin demos", "nineteenth to twenty-first rounds",
         90.0,
