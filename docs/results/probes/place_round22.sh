@@ -19,6 +19,7 @@ cd "$(dirname "$0")/../../.."   # the repository root
 export MUJOCO_GL=egl OMP_NUM_THREADS=1
 P=".venv/bin/python -m simlauncher.cli"; D=runs/exp/pick_place; S=runs/exp/pick_place_sel; BC=runs/bcvar/s1
 I=docs/results/probes/launch_selection
+mkdir -p $S   # the dreal stage writes its summary there before its tool makes the folder
 run() {   # NAME [--agent ...]: a 15 000-step probe run of docs/results/probes/warm_probe_run.sh in runs/probe14
   OUT=runs/probe14 STEPS=15000 nohup docs/results/probes/warm_probe_run.sh "$@" --eval-every 1000 > /dev/null 2>&1 &
 }
