@@ -12,6 +12,9 @@
 #     sl_S       SimLauncher, margin 0.02, gripper ε 0.1, 15 000 steps, seed S (probe run sl_launch_s1_margin002_seedS)
 #     ibrl_S     IBRL with the same settings on the human-BC head and the 20 human demos (ibrl_enc_s1_margin002_seedS)
 #     rlpd_S     RLPD on the same encoder and the 20 human demos (rlpd_enc_s1_seedS)
+#     abl_M_S    an ablation of the SimLauncher run with the same settings and inputs, seed S: M is no_sim_demo
+#                (D_real and online replay only), no_real_demo (D_sim and online) or no_action_proposal (run abl_M_seedS;
+#                twenty-third round)
 #     plot       redraw launch_selection/evals.png from the committed CSVs
 # The sl/ibrl/rlpd stages run in the background, one core each; wait for their logs' DONE line.
 set -euo pipefail
@@ -21,7 +24,8 @@ P=".venv/bin/python -m simlauncher.cli"; D=runs/exp/pick_place; S=runs/exp/pick_
 I=docs/results/probes/launch_selection
 mkdir -p $S   # the dreal stage writes its summary there before its tool makes the folder
 run() {   # NAME [--agent ...]: a 15 000-step probe run of docs/results/probes/warm_probe_run.sh in runs/probe14
-  OUT=runs/probe14 STEPS=15000 nohup docs/results/probes/warm_probe_run.sh "$@" --eval-every 1000 > /dev/null 2>&1 &
+  # (NICE=10 lets runs started later yield the cores to those already running)
+  OUT=runs/probe14 STEPS=15000 nohup nice -n ${NICE:-0} docs/results/probes/warm_probe_run.sh "$@" --eval-every 1000 > /dev/null 2>&1 &
 }
 M="--agent gripper_epsilon=0.1 --agent proposal_margin=0.02"   # the fourteenth round's settings
 for stage in "$@"; do case $stage in
@@ -36,6 +40,8 @@ for stage in "$@"; do case $stage in
   ibrl_*) SEED=${stage#ibrl_} METHOD=ibrl BC=$S/bc_human_s1.rec REAL="$D/human0/*" run ibrl_enc_s1_margin002_seed${stage#ibrl_} $M ;;
   rlpd_*) SEED=${stage#rlpd_} METHOD=rlpd BC=$BC/bc_policy.rec REAL="$D/human0/*" run rlpd_enc_s1_seed${stage#rlpd_} \
             --agent gripper_epsilon=0.1 ;;
+  abl_*)  m=${stage#abl_}; s=${m##*_}; m=${m%_*}   # abl_no_sim_demo_0 → method no_sim_demo, seed 0
+          SEED=$s METHOD=$m BC=$BC/bc_policy.rec REAL="$S/sel_s1/*" run abl_${m}_seed$s $M ;;
   plot)   seeds() { local f=""; for s in 0 1 2; do [ -f $I/$1_seed$s.evals.csv ] && f="$f${f:+,}$I/$1_seed$s.evals.csv"; done; echo "$f"; }
     .venv/bin/python docs/results/probes/plot_probe_evals.py \
       "SimLauncher, seed-1 BC, margin 0.02=$(seeds sl_launch_s1_margin002)" "SimLauncher, seed-1 BC, no margin=$(seeds sl_launch_s1)" \
@@ -44,6 +50,6 @@ for stage in "$@"; do case $stage in
       "RLPD, same encoder=$(seeds rlpd_enc_s1)" \
       --bc 95 --bc-label "launch sim-BC alone (19/20)" --bc 25 --bc-label "IBRL's human-BC head alone (5/20)" \
       --title "pick_place, fourteenth and twenty-second rounds: evaluation success (20 trials)" --out $I/evals.png ;;
-  *) echo "unknown stage $stage (inputs, bc, evalbc, dreal, headbc, sl_S, ibrl_S, rlpd_S, plot)" >&2; exit 2 ;;
+  *) echo "unknown stage $stage (inputs, bc, evalbc, dreal, headbc, sl_S, ibrl_S, rlpd_S, abl_M_S, plot)" >&2; exit 2 ;;
 esac; done
 echo ROUND22_DONE "$@"
