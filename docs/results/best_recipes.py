@@ -41,12 +41,12 @@ RECIPES = {
         "proposal_margin=0.02, launch BC chosen by its D_real yield", "fourteenth and twenty-second rounds", 95.0,
         {"SimLauncher": tuple(f"{_PP}/sl_launch_s1_margin002_seed{s}.evals.csv" for s in range(3)),
          "IBRL": tuple(f"{_PP}/ibrl_enc_s1_margin002_seed{s}.evals.csv" for s in range(3)),
-         "RLPD": tuple(f"{_PP}/rlpd_enc_s1_seed{s}.evals.csv" for s in range(2)),
+         "RLPD": tuple(f"{_PP}/rlpd_enc_s1_seed{s}.evals.csv" for s in range(3)),
          "RLPD on the shipped BC's encoder (fifth round)": tuple(
              f"reduced_cpu_15k/{g}/pick_place/rlpd/seed{s}/evals.csv"
              for g, s in (("main", 0), ("baseline_seeds", 1), ("baseline_seeds", 2)))},
         "SimLauncher seed 2, IBRL seeds 1-2 and RLPD on the same encoder ran on rebuilt inputs that reproduce every "
-        "recorded check (twenty-second round)"),
+        "recorded check (twenty-second round; RLPD seed 2: twenty-third)"),
     "pick_insert": Recipe(
         "proposal_margin=0.02 gripper_cql_weight=0.5, BC on latency-1 twin demos", "nineteenth to twenty-first rounds",
         90.0,
@@ -57,10 +57,13 @@ RECIPES = {
          "RLPD": tuple(f"{_INS}/rlpd_slot{s}.evals.csv" for s in ("", "_s1", "_s2"))},
         "IBRL runs with the margin, not the gripper penalty; IBRL seed 1 was resumed at 2000 (twenty-first round)"),
     "dex_grasp": Recipe(
-        "actor_residual_scale=0.05 actor_update_after=1000", "seventeenth round (IBRL, RLPD: sixteenth)", 80.0,
+        "actor_residual_scale=0.05 actor_update_after=1000", "seventeenth round (IBRL, RLPD: sixteenth and twenty-third)",
+        80.0,
         {"SimLauncher": tuple(f"{_DEX}/sl_dex_res005{s}.evals.csv" for s in ("", "_s1", "_s2")),
-         "IBRL": tuple(f"probes/dex_selection/ibrl_dex_margin002{s}.evals.csv" for s in ("", "_s1")),
-         "RLPD": ("probes/dex_selection/rlpd_dex.evals.csv",)}),
+         "IBRL": tuple(f"probes/dex_selection/ibrl_dex_margin002{s}.evals.csv" for s in ("", "_s1", "_s2")),
+         "RLPD": tuple(f"probes/dex_selection/rlpd_dex{s}.evals.csv" for s in ("", "_s1", "_s2"))},
+        "IBRL seed 2 and RLPD seeds 1-2 ran on rebuilt inputs: the same pair counts and human-BC head (14/20), the "
+        "launch BC 15/20 alone instead of 16/20 (twenty-third round)"),
 }
 
 
