@@ -15,7 +15,7 @@
 #     abl_M_S    an ablation of the SimLauncher run with the same settings and inputs, seed S: M is no_sim_demo
 #                (D_real and online replay only), no_real_demo (D_sim and online) or no_action_proposal (run abl_M_seedS;
 #                twenty-third round)
-#     plot       redraw launch_selection/evals.png from the committed CSVs
+#     plot       redraw launch_selection/evals.png and ablations.png from the committed CSVs
 # The sl/ibrl/rlpd stages run in the background, one core each; wait for their logs' DONE line.
 set -euo pipefail
 cd "$(dirname "$0")/../../.."   # the repository root
@@ -49,7 +49,12 @@ for stage in "$@"; do case $stage in
       "SimLauncher, shipped BC, margin 0.02=$(seeds sl_shipped_margin002)" \
       "RLPD, same encoder=$(seeds rlpd_enc_s1)" \
       --bc 95 --bc-label "launch sim-BC alone (19/20)" --bc 25 --bc-label "IBRL's human-BC head alone (5/20)" \
-      --title "pick_place, fourteenth and twenty-second rounds: evaluation success (20 trials)" --out $I/evals.png ;;
+      --title "pick_place, fourteenth and twenty-second rounds: evaluation success (20 trials)" --out $I/evals.png
+    .venv/bin/python docs/results/probes/plot_probe_evals.py \
+      "SimLauncher, margin 0.02=$(seeds sl_launch_s1_margin002)" "w/o sim demos=$(seeds abl_no_sim_demo)" \
+      "w/o real demos=$(seeds abl_no_real_demo)" "w/o action proposal=$(seeds abl_no_action_proposal)" \
+      "RLPD, same encoder=$(seeds rlpd_enc_s1)" --bc 95 --bc-label "launch sim-BC alone (19/20)" \
+      --title "pick_place ablations, twenty-third round: evaluation success (20 trials)" --out $I/ablations.png ;;
   *) echo "unknown stage $stage (inputs, bc, evalbc, dreal, headbc, sl_S, ibrl_S, rlpd_S, abl_M_S, plot)" >&2; exit 2 ;;
 esac; done
 echo ROUND22_DONE "$@"
