@@ -6,7 +6,8 @@
 #   docs/results/probes/dex_round23.sh [stage ...]   stages:
 #     inputs     the SAC state policy, D_sim, the human demos and BC seed 0 (dex_inputs.sh state demos bc_0)
 #     evalbc     that BC alone on the 20 evaluation scenes in `real` (16 / 20 then: dex_selection/bc_cand1_eval.json)
-#     selcheck   that BC's 10 selection rollouts in `real` (8 / 10, mean length 34.3 then: dex_selection/sel_1.json)
+#     selcheck   that BC's 10 selection rollouts in `real` (8 / 10, mean length 34.3 then: dex_selection/sel_1.json),
+#                by launch_selection.sh with this BC as its only candidate (so its files are $N/sel_0*)
 #     headbc     IBRL's human-BC head on its encoder, 3000 steps, and its evaluation (14 / 20 then: bc_human_eval.json)
 #     ibrl_S     IBRL, margin 0.02, 15 000 steps, seed S (probe run ibrl_dex_margin002_sS; the sixteenth round's)
 #     rlpd_S     RLPD on the same encoder and the 20 human demos, seed S (rlpd_dex_sS)
@@ -26,8 +27,7 @@ run() {   # NAME SEED [--agent ...]: a 15 000-step probe run of docs/results/pro
 for stage in "$@"; do case $stage in
   inputs) docs/results/probes/dex_inputs.sh state demos bc_0 ;;
   evalbc) $P pretrain eval --policy $BC --task dex_grasp --profile real --episodes 20 --image-size 64 --out $N/bc_cand1_eval.json ;;
-  selcheck) $P experiment rollouts --task dex_grasp --image-size 64 --successes 20 --bc $BC --out $N/sel_1 \
-            --max-attempts 10 > $N/sel_1.json ;;
+  selcheck) SELECT_ONLY=1 TASK=dex_grasp IMAGE_SIZE=64 docs/results/probes/launch_selection.sh $N $BC ;;
   headbc) $P experiment head-bc $D/human0 --task dex_grasp --encoder $BC --out $S/bc_human.rec --steps 3000
           $P pretrain eval --policy $S/bc_human.rec --task dex_grasp --profile real --episodes 20 --image-size 64 \
             --out $N/bc_human_eval.json ;;
