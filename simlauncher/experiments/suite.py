@@ -27,7 +27,15 @@ groups:
     methods: [rlpd]
     variant: sim100
     inputs: {real_demos: sim_demos}        # TrainConfig.real_demos <- artifact 'sim_demos'
+  - name: insert
+    tasks: [pick_insert]
+    methods: [simlauncher, ibrl]
+    train: {image_size: 128, agent_overrides: {proposal_margin: 0.02}}
+    per_method:                            # TrainConfig fields for one method of the group (replace, not merge)
+      simlauncher: {agent_overrides: {proposal_margin: 0.02, gripper_cql_weight: 0.5}}
 ```
+A group's runs share the suite's `train`, then the group's, then `per_method[method]`; each level replaces the
+fields it names (an `agent_overrides` mapping is replaced whole, so every level states all of its overrides).
 """
 from __future__ import annotations
 
@@ -144,6 +152,16 @@ def _train_kwargs(mapping, where: str) -> dict:
     return dict(mapping)
 
 
+def _per_method_kwargs(mapping, methods: list, where: str) -> dict[str, dict]:
+    """A group's ``per_method`` mapping: method → TrainConfig fields for that method's runs only."""
+    if not isinstance(mapping, dict):
+        raise SuiteError(f"{where}.per_method: expected a mapping of method -> TrainConfig fields")
+    stray = set(mapping) - set(methods)
+    if stray:
+        raise SuiteError(f"{where}.per_method: {sorted(stray)} not in this group's methods {methods}")
+    return {m: _train_kwargs(v or {}, f"{where}.per_method.{m}") for m, v in mapping.items()}
+
+
 def _group_runs(g: dict, i: int, tasks: dict, train: dict, out_dir: Path) -> list[RunSpec]:
     where = f"groups[{i}]"
     if not isinstance(g, dict) or not g.get("name"):
@@ -161,13 +179,15 @@ def _group_runs(g: dict, i: int, tasks: dict, train: dict, out_dir: Path) -> lis
             raise SuiteError(f"{where}.tasks: task {t!r} has no entry under `tasks:`")
     variant, repoint = str(g.get("variant", "")), g.get("inputs", {}) or {}
     kwargs = {**train, **_train_kwargs(g.get("train", {}) or {}, f"{where}.train")}
+    per_method = _per_method_kwargs(g.get("per_method", {}) or {}, methods, where)
     runs = []
     for seed in seeds:  # seed-major: an interrupted suite has every method of seed 0 before any of seed 1
         for task in group_tasks:
             for method in methods:
                 inputs = _inputs_for(task, method, tasks[task], repoint, where)
                 spec = RunSpec(name, task, method, variant, seed, TrainConfig())
-                cfg = TrainConfig(task=task, method=method, seed=seed, out_dir=str(out_dir / spec.run_id), **inputs, **kwargs)
+                cfg = TrainConfig(task=task, method=method, seed=seed, out_dir=str(out_dir / spec.run_id), **inputs,
+                                  **{**kwargs, **per_method.get(method, {})})
                 runs.append(dataclasses.replace(spec, config=cfg))
     return runs
 

@@ -31,7 +31,23 @@ def test_runs_get_their_method_inputs():
     assert t2.config.out_dir == "runs/x/takeaway2/pick_place/rlpd-sim20/seed0"
 
 
+def test_per_method_settings_apply_to_that_method_only():
+    group = {"name": "g", "methods": ["simlauncher", "ibrl", "rlpd"],
+             "train": {"agent_overrides": {"proposal_margin": 0.02}},
+             "per_method": {"simlauncher": {"agent_overrides": {"proposal_margin": 0.02, "gripper_cql_weight": 0.5}},
+                            "rlpd": {"agent_overrides": {}, "utd": 2}}}
+    by = {r.method: r.config for r in parse_suite(_suite(groups=[group])).runs}
+    assert by["simlauncher"].agent_overrides == {"proposal_margin": 0.02, "gripper_cql_weight": 0.5}
+    assert by["ibrl"].agent_overrides == {"proposal_margin": 0.02} and by["ibrl"].utd == 1
+    assert by["rlpd"].agent_overrides == {} and by["rlpd"].utd == 2
+    assert all(c.steps == 100 for c in by.values())  # the suite's train still applies under both levels
+
+
 @pytest.mark.parametrize("over, match", [
+    ({"groups": [{"name": "g", "methods": ["ibrl"], "per_method": {"rlpd": {"utd": 2}}}]},
+     r"per_method: \['rlpd'\] not in this group's methods"),
+    ({"groups": [{"name": "g", "methods": ["ibrl"], "per_method": {"ibrl": {"seed": 2}}}]},
+     r"groups\[0\].per_method.ibrl: unknown or suite-managed"),
     ({"groups": [{"name": "g", "methods": ["sac"]}]}, "unknown method 'sac'"),
     ({"groups": [{"name": "g", "methods": ["ibrl"], "inputs": {"real_demos": "nope"}}]}, "artifact 'nope'"),
     ({"tasks": {"pick_place": {"sim_bc": "x"}}}, "needs artifact 'sim_demos'"),
@@ -55,6 +71,17 @@ def test_committed_suites_parse():
     assert {r.task for r in full.runs} == {"pick_place", "pick_insert", "dex_grasp"}
     assert all(r.config.steps == 15_000 for r in full.runs if r.group == "main")
     assert len({r.seed for r in full.runs}) == 3 and reduced.runs
+
+
+def test_best_recipes_suite_gives_each_method_its_recipe():
+    runs = {r.run_id: r.config for r in load_suite("configs/experiments/best_recipes.yaml").runs}
+    assert len(runs) == 36 and all(c.steps == 15_000 and c.eval_every == 1000 for c in runs.values())
+    ins = {m: runs[f"pick_insert/pick_insert/{m}/seed1"] for m in ("simlauncher", "ibrl", "rlpd")}
+    assert ins["simlauncher"].agent_overrides["gripper_cql_weight"] == 0.5 and ins["simlauncher"].image_size == 128
+    assert "gripper_cql_weight" not in ins["ibrl"].agent_overrides  # IBRL ran with the margin only
+    assert ins["rlpd"].agent_overrides == {"gripper_epsilon": 0.1} and ins["rlpd"].bc is None
+    dex = runs["dex_grasp/dex_grasp/simlauncher/seed2"]
+    assert dex.agent_overrides == {"actor_residual_scale": 0.05, "actor_update_after": 1000} and dex.image_size == 64
 
 
 def test_missing_file_and_bad_yaml(tmp_path):

@@ -1,0 +1,82 @@
+# The best recipe per task (docs/results.md "Where each task stands"), as one resumable suite: SimLauncher, IBRL and
+# RLPD on all three tasks and pick_place's three ablations, 3 seeds each, 15 000 env steps, evaluation trials every
+# 1000 steps, `real` profile. Every run's TrainConfig is the one the probe scripts gave the run of the same method and
+# seed in the results tables (docs/results/probes/place_round22.sh, dex_round17.sh / dex_round23.sh,
+# insert_round20.sh); inputs the method does not read (RLPD's D_sim, IBRL's D_sim) are left out, which changes
+# nothing (simlauncher/rl/train_loop.py loads only the buffers in the method's mix).
+#
+# Inputs first (each script resumes; the wall times are this 2-core machine's, docs/results.md):
+#   docs/results/probes/place_round22.sh inputs bc dreal headbc        # pick_place, about 15 min
+#   docs/results/probes/dex_inputs.sh state demos bc_0 bc_1 bc_2 bc_3   # dex_grasp: D_sim, human demos, 4 BC seeds
+#   NO_RL=1 docs/results/probes/dex_round16.sh                          # ... the launch selection, D_real, IBRL's head
+#   docs/results/probes/insert_round19.sh dlat bclat_0 bclat_1          # pick_insert: latency-1 demos and 2 BC seeds
+#   docs/results/probes/insert_inputs.sh human                          # ... the 20 stand-in human demos
+#   docs/results/probes/insert_round20.sh launch                        # ... the launch selection, D_real, IBRL's head
+# then
+#   simlauncher experiment configs/experiments/best_recipes.yaml [--only pick_place]   # 36 runs, 2 at a time
+# The BC-alone rows come from `simlauncher pretrain eval` (the same scripts' evalbc stages), not from this suite.
+name: best_recipes
+description: The best recipe per task, 3 seeds, 15 000 env steps; SimLauncher / IBRL / RLPD and pick_place's ablations.
+out_dir: runs/experiments/best_recipes
+results_dir: docs/results/best_recipes_suite
+workers: 2
+reset_s: 10.0
+control_hz: 10.0
+train:
+  profile: real
+  steps: 15000          # issue 9's budget: 25 robot-minutes at 10 Hz
+  image_size: 64
+  utd: 1
+  batch_size: 256
+  warmup_steps: 500
+  checkpoint_every: 500
+  eval_every: 1000
+  eval_trials: 20
+tasks:
+  pick_place:           # fourteenth round's launch: the seed-1 BC (1500 steps), chosen by its D_real yield
+    sim_bc: runs/bcvar/s1/bc_policy.rec
+    human_bc: runs/exp/pick_place_sel/bc_human_s1.rec
+    sim_demos: runs/exp/pick_place/dsim
+    real_demos: runs/exp/pick_place_sel/sel_s1
+    human_demos: runs/exp/pick_place/human0
+  pick_insert:          # nineteenth / twentieth rounds: BC on latency-1 twin demos at 128², selection candidate 0
+    sim_bc: runs/exp/pick_insert/bc_slotlat128_s0/bc_policy.rec
+    human_bc: runs/exp/pick_insert_sel19/bc_human.rec
+    sim_demos: runs/exp/pick_insert/dslot_lat1_128
+    real_demos: runs/exp/pick_insert_sel19/sel_0
+    human_demos: runs/exp/pick_insert/human0_funnel128
+  dex_grasp:            # sixteenth round: selection candidate 1 (BC seed 0 at 3000 steps)
+    sim_bc: runs/exp/dex_grasp/bc_sim_s0/bc_policy.rec
+    human_bc: runs/exp/dex_grasp_sel/bc_human.rec
+    sim_demos: runs/exp/dex_grasp/dsim
+    real_demos: runs/exp/dex_grasp_sel/sel_1
+    human_demos: runs/exp/dex_grasp/human0
+groups:
+  - name: pick_place
+    tasks: [pick_place]
+    methods: [simlauncher, ibrl, rlpd]
+    seeds: [0, 1, 2]
+    train: {agent_overrides: {gripper_epsilon: 0.1, proposal_margin: 0.02}}   # fourteenth round
+    per_method:
+      rlpd: {agent_overrides: {gripper_epsilon: 0.1}}      # no proposal, so no margin
+  - name: pick_place_ablations   # twenty-third / twenty-fourth rounds: SimLauncher's settings and inputs
+    tasks: [pick_place]
+    methods: [no_sim_demo, no_real_demo, no_action_proposal]
+    seeds: [0, 1, 2]
+    train: {agent_overrides: {gripper_epsilon: 0.1, proposal_margin: 0.02}}
+  - name: pick_insert
+    tasks: [pick_insert]
+    methods: [simlauncher, ibrl, rlpd]
+    seeds: [0, 1, 2]
+    train: {image_size: 128, agent_overrides: {gripper_epsilon: 0.1, proposal_margin: 0.02}}
+    per_method:
+      simlauncher: {agent_overrides: {gripper_epsilon: 0.1, proposal_margin: 0.02, gripper_cql_weight: 0.5}}  # twentieth round
+      rlpd: {agent_overrides: {gripper_epsilon: 0.1}}
+  - name: dex_grasp
+    tasks: [dex_grasp]
+    methods: [simlauncher, ibrl, rlpd]
+    seeds: [0, 1, 2]
+    train: {agent_overrides: {}}
+    per_method:
+      simlauncher: {agent_overrides: {actor_residual_scale: 0.05, actor_update_after: 1000}}   # seventeenth round
+      ibrl: {agent_overrides: {proposal_margin: 0.02}}                                       # sixteenth round
