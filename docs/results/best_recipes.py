@@ -1,7 +1,8 @@
 """Issue #9's goal, task by task, over the best recipe found for each (README "Where each task stands"), from the
 committed evaluation CSVs: the Table I analog (the step by which every SimLauncher seed has had a 100 % checkpoint,
 and each method's success there), success at 15 000 env steps and averaged over 3000-15 000 (mean ± std over the
-seeds that reached 15 000; 20 evaluation trials per checkpoint), and one panel per task.
+seeds that reached 15 000; 20 evaluation trials per checkpoint), and two panels per task: the evaluation curves
+against env steps, and the training episodes' running success (latest 20) against robot minutes.
 
     .venv/bin/python docs/results/best_recipes.py --out docs/results/best_recipes.png
 
@@ -17,7 +18,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from simlauncher.rl.train_log import common_steps, eval_success, first_full_success
+from simlauncher.experiments.analysis import on_grid, robot_seconds
+from simlauncher.rl.train_log import common_steps, eval_success, first_full_success, read_csv
 
 HERE = Path(__file__).parent
 BUDGET = 15_000      # env steps: issue #9's goal, 25 robot-minutes at 10 Hz
@@ -118,26 +120,82 @@ def task_rows(task: str, recipe: Recipe) -> list[str]:
             f"| | | | step {t} | | |"] + rows
 
 
+# One colour per method in every panel (the variants after the three methods get their own).
+COLOURS = {"SimLauncher": "C0", "IBRL": "C1", "RLPD": "C2", "SimLauncher without the gripper penalty": "C9",
+           "RLPD on the shipped BC's encoder (fifth round)": "C3"}
+RESET_S, CONTROL_HZ = 10.0, 10.0   # robot clock: 10 Hz control plus an assumed 10 s reset per episode (suite default)
+
+
+def training_curves(paths) -> dict[int, list[dict]]:
+    """Each complete seed's training episodes (the ``episodes.csv`` beside its ``evals.csv``), by seed index."""
+    out = {}
+    for i, p in enumerate(paths):
+        if max(eval_success(HERE / p), default=-1) >= BUDGET:
+            out[i] = read_csv(HERE / p.replace("evals.csv", "episodes.csv"))
+    return out
+
+
+def plot_evals(ax, recipe: Recipe) -> None:
+    for method, paths in recipe.runs.items():
+        c = MethodCurves.read(paths)
+        if not c.done:
+            continue
+        n, colour = len(c.done), COLOURS.get(method)
+        ax.plot(c.steps, c.success.mean(0), marker="o", ms=3, color=colour,
+                label=f"{method} ({n} seed{'s' if n > 1 else ''})")
+        if n > 1:
+            ax.fill_between(c.steps, c.success.min(0), c.success.max(0), color=colour, alpha=0.15)
+        for curve in c.stopped:   # thin and dashed: what a stopped seed reached, outside the numbers
+            ax.plot(list(curve), list(curve.values()), ls="--", lw=0.8, color=colour, alpha=0.6)
+    ax.axhline(recipe.bc_alone, ls="--", lw=1, color="C7", label=f"launch BC alone ({recipe.bc_alone:.0f} %)")
+    ax.axhline(GOAL, ls=":", lw=1, color="k", label=f"goal ({GOAL:.0f} %)")
+    ax.set(xlabel="env steps (10 Hz)", ylim=(0, 102))
+
+
+def plot_training(ax, recipe: Recipe) -> None:
+    """Running success of the training episodes (latest 20) against robot minutes, mean and min–max over seeds."""
+    for method, paths in recipe.runs.items():
+        per_seed = training_curves(paths)
+        if not per_seed:
+            continue
+        last = max(robot_seconds(rows, CONTROL_HZ, RESET_S)[-1] for rows in per_seed.values())
+        grid = np.linspace(0, last, 300)
+        vals = np.stack([on_grid(robot_seconds(r, CONTROL_HZ, RESET_S), [x["success_rate"] for x in r], grid)
+                         for r in per_seed.values()]) * 100
+        every = ~np.isnan(vals).any(0)   # where every seed has finished an episode
+        ax.plot(grid[every] / 60, vals[:, every].mean(0), color=COLOURS.get(method), lw=1.2, label=method)
+        if len(per_seed) > 1:
+            ax.fill_between(grid[every] / 60, vals[:, every].min(0), vals[:, every].max(0),
+                            color=COLOURS.get(method), alpha=0.15)
+    ax.set(xlabel=f"robot minutes (10 Hz + {RESET_S:.0f} s reset per episode)", ylim=(0, 102))
+
+
+def training_rows(task: str, recipe: Recipe) -> list[str]:
+    """The training episodes per method: all successes, the last 20, and the robot minutes the 15 000 steps took."""
+    rows = []
+    for method, paths in recipe.runs.items():
+        per_seed = list(training_curves(paths).values())
+        if not per_seed:
+            continue
+        share = [100 * np.mean([r["success"] for r in rows]) for rows in per_seed]
+        last = [100 * rows[-1]["success_rate"] for rows in per_seed]
+        minutes = [robot_seconds(rows, CONTROL_HZ, RESET_S)[-1] / 60 for rows in per_seed]
+        rows.append(f"| {task} | {method} | {np.mean([len(r) for r in per_seed]):.0f} | {mean_std(share)} | "
+                    f"{mean_std(last)} | {np.mean(minutes):.0f} ± {np.std(minutes):.0f} |")
+    return rows
+
+
 def plot(out: Path) -> None:
-    fig, axes = plt.subplots(1, len(RECIPES), figsize=(5 * len(RECIPES), 4.2), sharey=True)
-    for ax, (task, recipe) in zip(axes, RECIPES.items()):
-        for method, paths in recipe.runs.items():
-            c = MethodCurves.read(paths)
-            if not c.done:
-                continue
-            n = len(c.done)
-            (line,) = ax.plot(c.steps, c.success.mean(0), marker="o", ms=3,
-                              label=f"{method} ({n} seed{'s' if n > 1 else ''})")
-            if n > 1:
-                ax.fill_between(c.steps, c.success.min(0), c.success.max(0), color=line.get_color(), alpha=0.15)
-            for curve in c.stopped:   # thin and dashed: what a stopped seed reached, outside the numbers
-                ax.plot(list(curve), list(curve.values()), ls="--", lw=0.8, color=line.get_color(), alpha=0.6)
-        ax.axhline(recipe.bc_alone, ls="--", lw=1, color="C7", label=f"launch BC alone ({recipe.bc_alone:.0f} %)")
-        ax.axhline(GOAL, ls=":", lw=1, color="k", label=f"goal ({GOAL:.0f} %)")
-        ax.set(title=task, xlabel="env steps (10 Hz)", ylim=(0, 102))
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, loc="lower right")
-    axes[0].set_ylabel("evaluation success % (20 trials)")
+    fig, axes = plt.subplots(2, len(RECIPES), figsize=(5 * len(RECIPES), 8), sharey=True)
+    for col, (task, recipe) in enumerate(RECIPES.items()):
+        plot_evals(axes[0, col], recipe)
+        plot_training(axes[1, col], recipe)
+        axes[0, col].set_title(task)
+        for ax in axes[:, col]:
+            ax.grid(alpha=0.3)
+        axes[0, col].legend(fontsize=7, loc="lower right")
+    axes[0, 0].set_ylabel("evaluation success % (20 trials)")
+    axes[1, 0].set_ylabel("training episodes: running success %\n(latest 20, exploration included)")
     fig.suptitle("Each task's best recipe in `real`: mean over the seeds that reached 15 000 steps, band min–max, "
                  "dashed: stopped seeds", fontsize=10)
     fig.tight_layout()
@@ -155,6 +213,11 @@ def main() -> None:
     print("|---|---|---|---|---|---|---|")
     for task, recipe in RECIPES.items():
         print("\n".join(task_rows(task, recipe)))
+    print("\n| task | method | training episodes (mean over seeds) | of them successes | running success of the last 20 "
+          f"| robot minutes for {BUDGET} steps ({CONTROL_HZ:.0f} Hz + {RESET_S:.0f} s per reset) |")
+    print("|---|---|---|---|---|---|")
+    for task, recipe in RECIPES.items():
+        print("\n".join(training_rows(task, recipe)))
     if args.out:
         plot(args.out)
 
