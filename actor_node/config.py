@@ -52,6 +52,11 @@ class ActorConfig:
     """collect mode: stop after this many successful BC rollouts (paper: 20 real rollouts)."""
     seed: int = 0
     """Seed of the exploration and proposal sampling."""
+    agent_overrides: str = ""
+    """AgentConfig overrides, comma-separated FIELD=VALUE as for `simlauncher train --agent` (e.g.
+    proposal_margin=0.02,gripper_epsilon=0.1: the pick_place recipe, configs/experiments/best_recipes.yaml).
+    Learner and actor must get the same: the learner sends its overrides with the weights and the actor
+    rejects weights trained under others."""
     demo_source: str = ""
     """Label written into every bag's metadata (e.g. human_teleop, scripted_teleop_standin); empty: the mode."""
     actor_id: str = ""

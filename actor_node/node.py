@@ -73,7 +73,8 @@ def _build_node(cfg_args):
             policy, self.loader = None, None
             if self.cfg.mode != "teleop":
                 from actor_node.policy import ActorPolicy, WeightLoader
-                policy = ActorPolicy(self.task, self.cfg.method, self.cfg.bc_policy, seed=self.cfg.seed)
+                policy = ActorPolicy(self.task, self.cfg.method, self.cfg.bc_policy, seed=self.cfg.seed,
+                                      agent_overrides=self.cfg.agent_overrides)
                 # decode + load on a background thread; the control step only swaps (issue 6)
                 # Ready weights are swapped by a guard-condition callback on this (single-threaded) executor:
                 # at once, yet never inside a control step, which runs on the same thread.
@@ -141,7 +142,8 @@ def _build_node(cfg_args):
                 self.get_logger().warning(warning)
             self.get_logger().info(
                 f"actor {self.core.actor_id}: task={self.task.name} method={self.cfg.method} mode={self.cfg.mode} "
-                f"control={self.cfg.control} robot=/{self.cfg.robot} run_dir={self.cfg.run_dir}")
+                f"control={self.cfg.control} robot=/{self.cfg.robot} run_dir={self.cfg.run_dir}"
+                + (f" agent_overrides={self.cfg.agent_overrides}" if self.cfg.agent_overrides else ""))
 
         # ---- decoding: bad messages are counted and dropped, never crash the loop ----------
         def _decode(self, source, fn, msg):

@@ -9,6 +9,7 @@ control thread swaps the spare in with one reference assignment between two step
 """
 from __future__ import annotations
 
+import json
 import threading
 import time
 from collections import deque
@@ -21,6 +22,7 @@ from actor_node.observation import Observation
 from simlauncher.nn.features import FeatureExtractor
 from simlauncher.rl.bc_io import load_bc_export
 from simlauncher.rl.agent import Agent
+from simlauncher.rl.config import parse_agent_overrides
 from simlauncher.rl.methods import method_config
 from simlauncher.rl.proposal import ActionProposal, BetaSchedule
 from simlauncher.task_spec import TaskSpec
@@ -30,12 +32,13 @@ class ActorPolicy:
     """``act(obs, mode) -> (action, source)``; ``prepare(arrays, meta)`` (any thread) loads weights into
     the spare agent, ``try_swap()`` (control thread, between steps) makes them the acting ones."""
 
-    def __init__(self, task: TaskSpec, method: str, bc_path: str, seed: int = 0):
+    def __init__(self, task: TaskSpec, method: str, bc_path: str, seed: int = 0, agent_overrides: str = ""):
         torch.set_num_threads(1)  # leave the other core to the learner and the sim (DESIGN.md §4)
         self.task = task
         encoder, self.bc = load_bc_export(bc_path, task)
         self.extractor = FeatureExtractor(encoder, task)
-        self.agent_cfg, _ = method_config(method, task)
+        self.agent_overrides = parse_agent_overrides(agent_overrides)
+        self.agent_cfg, _ = method_config(method, task, **self.agent_overrides)
         self.agent = Agent(self.agent_cfg, task, self.extractor.state_dim, bc_policy=self.bc, seed=seed)
         self._spare = Agent(self.agent_cfg, task, self.extractor.state_dim, bc_policy=self.bc, seed=seed)
         self._spare.gen = self.agent.gen  # one exploration RNG stream whichever buffer acts
@@ -55,12 +58,23 @@ class ActorPolicy:
     def prepare(self, arrays: dict[str, np.ndarray], meta: dict) -> None:
         """Load streamed arrays into the spare agent (slow: call off the control thread).
 
-        Raises ``KeyError``/``ValueError`` naming the array when the record does not fit the networks."""
+        Raises ``KeyError``/``ValueError`` naming the array when the record does not fit the networks, and
+        ``ValueError`` when the learner trains under other agent overrides than this actor acts with."""
+        self._check_overrides(meta)
         with self._lock:
             self._ready = None  # the spare is being overwritten: not swappable until done
             self._spare.load_policy_arrays(arrays)
             self._spare.num_updates = int(meta.get("updates", self._spare.num_updates))  # 0: critic untrained
             self._ready = dict(meta)
+
+    def _check_overrides(self, meta: dict) -> None:
+        theirs = meta.get("agent_overrides")
+        if theirs is None:  # a learner from before the parameter existed: nothing to compare
+            return
+        ours = json.loads(json.dumps(self.agent_overrides))  # tuples as lists, as the record carries them
+        if theirs != ours:
+            raise ValueError(f"the learner trains with agent_overrides {theirs}, this actor acts with {ours}: "
+                             "start both with the same agent_overrides parameter")
 
     def try_swap(self) -> dict | None:
         """Swap prepared weights in (O(1)); returns their meta, or None when none are ready or the loader

@@ -45,6 +45,11 @@ class LearnerConfig:
     AgentConfig.offline_updates; 0: none). See simlauncher/rl/warm_start.py."""
     actor_bc_init_steps: int = -1
     """Warm start: steps distilling the BC policy into the RL actor (-1: the method's default; 0: none)."""
+    agent_overrides: str = ""
+    """AgentConfig overrides, comma-separated FIELD=VALUE as for `simlauncher train --agent` (e.g.
+    proposal_margin=0.02,gripper_epsilon=0.1: the pick_place recipe, configs/experiments/best_recipes.yaml).
+    Learner and actor must get the same: the learner sends its overrides with the weights and the actor
+    rejects weights trained under others."""
     nice: int = 10
     """Niceness added to the training thread at start (0: unchanged). Training is throughput work; the
     10 Hz control path (sim or robot driver, mask tracker, actor) on the same machine must preempt it.

@@ -97,7 +97,8 @@ def _build_node():
             self.cfg = declare_config(self, LearnerConfig)
             log = self.get_logger()
             self.rejections = RejectionCounter(log=log.warning)
-            log.info(f"learner: task={self.cfg.task} method={self.cfg.method} run_dir={self.cfg.run_dir}; loading…")
+            log.info(f"learner: task={self.cfg.task} method={self.cfg.method} run_dir={self.cfg.run_dir}"
+                     + (f" agent_overrides={self.cfg.agent_overrides}" if self.cfg.agent_overrides else "") + "; loading…")
             self.service = LearnerService(self.cfg, log=log.info)
             self.weights_pub = self.create_publisher(UInt8MultiArray, topics.WEIGHTS_TOPIC, qos.WEIGHTS)
             self.ack_pub = self.create_publisher(UInt8MultiArray, topics.TRANSITION_ACKS_TOPIC, qos.TRANSITIONS)

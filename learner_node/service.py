@@ -26,6 +26,7 @@ from simlauncher.nn.features import FeatureExtractor
 from simlauncher.rl.bc_io import load_bc_export
 from simlauncher.rl.agent import Agent
 from simlauncher.rl.buffers import EpisodeCollector, MixedSampler, ReplayBuffer
+from simlauncher.rl.config import parse_agent_overrides
 from simlauncher.rl.methods import method_config
 from simlauncher.rl.warm_start import warm_start
 from simlauncher.task_spec import get_task
@@ -53,6 +54,17 @@ STATS_COLUMNS = ["wall_s", "updates", "env_steps", "weights_version", "episodes_
                  "buffer_online", "buffer_real", "buffer_sim", "duplicates", "critic_loss", "actor_loss", "alpha"]
 
 
+def learner_agent_overrides(cfg: LearnerConfig) -> dict:
+    """The learner's AgentConfig overrides: ``agent_overrides`` plus the two warm-start parameters when set."""
+    overrides = parse_agent_overrides(cfg.agent_overrides)
+    warm = {k: v for k, v in (("offline_updates", cfg.offline_updates),
+                              ("actor_bc_init_steps", cfg.actor_bc_init_steps)) if v >= 0}
+    both = sorted(set(warm) & set(overrides))
+    if both:
+        raise ValueError(f"{both} set twice: as learner parameters and in agent_overrides; keep one")
+    return {**overrides, **warm}
+
+
 class LearnerService:
     """Buffers R / D_real / D_sim, the agent and the bookkeeping of one learner."""
 
@@ -65,9 +77,8 @@ class LearnerService:
                              "(`simlauncher pretrain bc`)")
         encoder, self.bc = load_bc_export(cfg.bc_policy, self.task)
         self.extractor = FeatureExtractor(encoder, self.task)
-        warm = {k: v for k, v in (("offline_updates", cfg.offline_updates),
-                                  ("actor_bc_init_steps", cfg.actor_bc_init_steps)) if v >= 0}
-        self.agent_cfg, self.mix = method_config(cfg.method, self.task, **warm)
+        self.agent_overrides = parse_agent_overrides(cfg.agent_overrides)
+        self.agent_cfg, self.mix = method_config(cfg.method, self.task, **learner_agent_overrides(cfg))
         self.agent = Agent(self.agent_cfg, self.task, self.extractor.state_dim, bc_policy=self.bc, seed=cfg.seed)
         self.pacing = PacingConfig(cfg.utd, cfg.warmup_steps, cfg.max_lag_steps)
         self.run_dir = Path(cfg.run_dir)
@@ -182,6 +193,7 @@ class LearnerService:
         self.version += 1
         self._published_at = self.updates
         meta = {"method": self.cfg.method, "task": self.task.name, "state_dim": self.extractor.state_dim,
+                "agent_overrides": self.agent_overrides,  # the actor checks it acts with the same agent
                 # the agent's own count (offline warm-start updates included): the actor's proposal lets BC act
                 # while it is 0, exactly as the in-process loop does
                 "updates": self.agent.num_updates, "online_updates": self.updates,

@@ -43,6 +43,7 @@ import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from simlauncher.rl.config import agent_fields
 from simlauncher.rl.methods import METHODS
 from simlauncher.rl.train_loop import TrainConfig
 from simlauncher.task_spec import TASKS
@@ -149,6 +150,10 @@ def _train_kwargs(mapping, where: str) -> dict:
     if bad:
         raise SuiteError(f"{where}: unknown or suite-managed TrainConfig fields {sorted(bad)}; "
                          f"allowed: {sorted(_TRAIN_FIELDS - _SUITE_ONLY)}")
+    unknown = set(mapping.get("agent_overrides") or {}) - agent_fields()
+    if unknown:
+        raise SuiteError(f"{where}.agent_overrides: {sorted(unknown)} are not AgentConfig fields "
+                         f"(simlauncher/rl/config.py); known: {', '.join(sorted(agent_fields()))}")
     return dict(mapping)
 
 

@@ -208,3 +208,41 @@ class MixConfig:
 
     def as_dict(self) -> dict[str, float]:
         return {k: f for k, f in self.fractions if f > 0}
+
+
+def agent_fields() -> set[str]:
+    """The names an agent override may set (every ``AgentConfig`` field)."""
+    from dataclasses import fields
+
+    return {f.name for f in fields(AgentConfig)}
+
+
+def parse_agent_overrides(items) -> dict:
+    """``AgentConfig`` field overrides from ``FIELD=VALUE`` items, values read as YAML (lists become tuples).
+
+    ``items`` is a list (``simlauncher train --agent A --agent B``) or one string of comma-separated items (the
+    learner's and actor's ``agent_overrides`` ROS parameter: ``proposal_margin=0.02,gripper_epsilon=0.1``; a
+    list value keeps its commas, ``critic_hidden=[128,128]``). Raises ValueError naming the bad item."""
+    import re
+
+    import yaml
+
+    if isinstance(items, str):  # split only at commas that start a new FIELD=
+        items = [s for s in re.split(r",\s*(?=[A-Za-z_]\w*\s*=)", items.strip()) if s.strip()]
+    out = {}
+    for item in items:
+        key, sep, raw = (s.strip() for s in item.partition("="))
+        if not sep or key not in agent_fields():
+            raise ValueError(f"agent overrides are FIELD=VALUE with FIELD one of {', '.join(sorted(agent_fields()))}; "
+                             f"got {item!r}")
+        try:
+            value = yaml.safe_load(raw)
+        except yaml.YAMLError as exc:
+            raise ValueError(f"agent override {item!r}: the value is not valid YAML ({exc})") from None
+        if isinstance(value, str):  # YAML 1.1 reads '3e-5' (no dot) as a string
+            try:
+                value = float(value)
+            except ValueError:
+                pass
+        out[key] = tuple(value) if isinstance(value, list) else value
+    return out

@@ -6,6 +6,7 @@ import json
 import sys
 from dataclasses import asdict
 
+from simlauncher.rl import config
 from simlauncher.rl.methods import METHODS
 from simlauncher.rl.train_loop import MissingInput, TrainConfig, run_training
 from simlauncher.task_spec import TASKS
@@ -55,25 +56,10 @@ def config_from_args(a: argparse.Namespace) -> TrainConfig:
 
 def parse_agent_overrides(items: list[str]) -> dict:
     """['offline_updates=2000', 'critic_hidden=[128,128]'] → {'offline_updates': 2000, 'critic_hidden': (128, 128)}."""
-    import yaml
-    from dataclasses import fields
-
-    from simlauncher.rl.config import AgentConfig
-
-    known = {f.name for f in fields(AgentConfig)}
-    out = {}
-    for item in items:
-        key, sep, raw = item.partition("=")
-        if not sep or key not in known:
-            raise SystemExit(f"simlauncher train: --agent expects FIELD=VALUE with FIELD one of {', '.join(sorted(known))}; got {item!r}")
-        value = yaml.safe_load(raw)
-        if isinstance(value, str):  # YAML 1.1 reads '3e-5' (no dot) as a string
-            try:
-                value = float(value)
-            except ValueError:
-                pass
-        out[key] = tuple(value) if isinstance(value, list) else value
-    return out
+    try:
+        return config.parse_agent_overrides(items)
+    except ValueError as exc:
+        raise SystemExit(f"simlauncher train: --agent: {exc}") from None
 
 
 def main(argv: list[str] | None = None) -> int:

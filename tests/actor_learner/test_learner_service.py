@@ -82,3 +82,18 @@ def test_a_fresh_learner_warm_starts_before_its_first_weights_and_a_resumed_one_
     again = LearnerService(_cfg(art, tmp_path, offline_updates=3))
     assert again.agent.num_updates == 3  # restored, not warm-started a second time
     again.close()
+
+
+def test_agent_overrides_reach_the_agent_and_travel_with_the_weights(art, tmp_path):
+    svc = LearnerService(_cfg(art, tmp_path, agent_overrides="proposal_margin=0.02,gripper_epsilon=0.1"))
+    assert (svc.agent_cfg.proposal_margin, svc.agent_cfg.gripper_epsilon) == (0.02, 0.1)
+    assert svc.agent_cfg.offline_updates == 2  # the warm-start parameters still apply beside them
+    _, _, meta = record_to_weights(svc.weights_payload())
+    assert meta["agent_overrides"] == {"proposal_margin": 0.02, "gripper_epsilon": 0.1}
+
+
+@pytest.mark.parametrize("overrides, match", [("proposal_margn=0.02", "FIELD one of"),
+                                              ("offline_updates=5", r"\['offline_updates'\] set twice")])
+def test_bad_agent_overrides_are_refused_with_the_reason(art, tmp_path, overrides, match):
+    with pytest.raises(ValueError, match=match):
+        LearnerService(_cfg(art, tmp_path, agent_overrides=overrides))

@@ -201,3 +201,14 @@ def test_deadline_publisher_sends_on_the_stamp_grid_and_counts_late_commands():
     assert [m for m, _ in sent] == [0, 1, 2, 3, 4, "late"] and pub.late == 1 and pub.replaced == 1
     after = np.array([t - deadlines[m] for m, t in sent[:5]]) / 1e6  # ms after each deadline
     assert np.all(after >= 0) and np.median(after) < 3.0, after  # on the grid, not 0/12/24 ms of jitter
+
+
+def test_actor_acts_with_its_overrides_and_refuses_weights_trained_under_others(bc_path):
+    pol = ActorPolicy(TASK, "simlauncher", bc_path, agent_overrides="proposal_margin=0.02,critic_hidden=[64,64]")
+    assert pol.agent_cfg.proposal_margin == 0.02 and pol.agent_cfg.critic_hidden == (64, 64)
+    arrays = pol.agent.policy_arrays()
+    pol.prepare(arrays, {"version": 1, "agent_overrides": {"proposal_margin": 0.02, "critic_hidden": [64, 64]}})
+    assert pol.try_swap() is not None and pol.version == 1
+    with pytest.raises(ValueError, match="start both with the same agent_overrides"):
+        pol.prepare(arrays, {"version": 2, "agent_overrides": {"proposal_margin": 0.0}})
+    assert not pol.weights_ready and pol.version == 1  # the refused record left the acting weights alone

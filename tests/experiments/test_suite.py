@@ -53,6 +53,7 @@ def test_per_method_settings_apply_to_that_method_only():
     ({"tasks": {"pick_place": {"sim_bc": "x"}}}, "needs artifact 'sim_demos'"),
     ({"train": {"stepz": 3}}, r"unknown or suite-managed TrainConfig fields \['stepz'\]"),
     ({"train": {"seed": 3}}, "suite-managed"),
+    ({"train": {"agent_overrides": {"proposal_margn": 0.02}}}, r"train.agent_overrides: \['proposal_margn'\] are not"),
     ({"tasks": {"pick_and_place": ART}}, "unknown task 'pick_and_place'"),
     ({"groups": []}, "no `groups:`"),
     ({"groups": [{"name": "g", "methods": ["bc"]}, {"name": "g", "methods": ["bc"]}]}, "appear twice"),
