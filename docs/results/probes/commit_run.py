@@ -1,0 +1,47 @@
+"""Copy a probe run's CSVs into docs/results and record beside them what the suites record in run.json: the
+training config (from the run's latest checkpoint), seed, the commit the run was started from, the machine, and
+the wall time its log reports (issue 9: "each run's config, seed, commit and machine are recorded beside its CSV").
+
+  .venv/bin/python docs/results/probes/commit_run.py RUN_DIR DEST_PREFIX --started-at COMMIT
+  # writes DEST_PREFIX.evals.csv, DEST_PREFIX.episodes.csv and DEST_PREFIX.run.json
+"""
+import argparse
+import json
+import re
+import shutil
+from pathlib import Path
+
+from simlauncher.experiments.runner import machine_info
+from simlauncher.rl.arrays import load_npz
+from simlauncher.rl.train_loop import latest_checkpoint
+
+
+def log_summary(run_dir: Path) -> dict:
+    """env_steps and wall_s from the JSON result `simlauncher train` printed at the end of RUN_DIR.log."""
+    log = run_dir.with_name(run_dir.name + ".log")
+    text = log.read_text(errors="replace") if log.is_file() else ""
+    found = {k: float(m.group(1)) for k in ("env_steps", "wall_s") if (m := re.search(rf'"{k}": ([0-9.]+)', text))}
+    found["divergence_warnings"] = text.count("The simulation is unstable")
+    return found
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("run_dir", type=Path)
+    p.add_argument("dest_prefix")
+    p.add_argument("--started-at", required=True, help="the commit the run was started from (git log at start)")
+    a = p.parse_args()
+    ck = latest_checkpoint(a.run_dir)
+    if ck is None:
+        raise SystemExit(f"{a.run_dir}: no latest.json, not a training run directory")
+    config = load_npz(ck / "loop.npz")[1]["config"]
+    for name in ("evals.csv", "episodes.csv"):
+        shutil.copyfile(a.run_dir / name, f"{a.dest_prefix}.{name}")
+    record = {"run_dir": str(a.run_dir), "checkpoint": ck.name, "seed": config.get("seed"), "config": config,
+              "git_commit": a.started_at, "machine": machine_info(), **log_summary(a.run_dir)}
+    Path(f"{a.dest_prefix}.run.json").write_text(json.dumps(record, indent=2, default=str) + "\n")
+    print(f"wrote {a.dest_prefix}.{{evals.csv,episodes.csv,run.json}}")
+
+
+if __name__ == "__main__":
+    main()
