@@ -54,9 +54,9 @@ STATS_COLUMNS = ["wall_s", "updates", "env_steps", "weights_version", "episodes_
                  "buffer_online", "buffer_real", "buffer_sim", "duplicates", "critic_loss", "actor_loss", "alpha"]
 
 
-def learner_agent_overrides(cfg: LearnerConfig) -> dict:
-    """The learner's AgentConfig overrides: ``agent_overrides`` plus the two warm-start parameters when set."""
-    overrides = parse_agent_overrides(cfg.agent_overrides)
+def with_warm_start(cfg: LearnerConfig, overrides: dict) -> dict:
+    """The learner's AgentConfig overrides: the parsed ``agent_overrides`` plus the two warm-start parameters
+    when set (learner-only, so they are not among the overrides the actor must share)."""
     warm = {k: v for k, v in (("offline_updates", cfg.offline_updates),
                               ("actor_bc_init_steps", cfg.actor_bc_init_steps)) if v >= 0}
     both = sorted(set(warm) & set(overrides))
@@ -78,7 +78,7 @@ class LearnerService:
         encoder, self.bc = load_bc_export(cfg.bc_policy, self.task)
         self.extractor = FeatureExtractor(encoder, self.task)
         self.agent_overrides = parse_agent_overrides(cfg.agent_overrides)
-        self.agent_cfg, self.mix = method_config(cfg.method, self.task, **learner_agent_overrides(cfg))
+        self.agent_cfg, self.mix = method_config(cfg.method, self.task, **with_warm_start(cfg, self.agent_overrides))
         self.agent = Agent(self.agent_cfg, self.task, self.extractor.state_dim, bc_policy=self.bc, seed=cfg.seed)
         self.pacing = PacingConfig(cfg.utd, cfg.warmup_steps, cfg.max_lag_steps)
         self.run_dir = Path(cfg.run_dir)
