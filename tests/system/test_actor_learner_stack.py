@@ -24,15 +24,21 @@ def _p(**params):
     return args
 
 
+# pick_place's recipe (configs/experiments/best_recipes.yaml), through ROS parameters to both nodes: the actor
+# refuses weights trained under other overrides, so every test below also checks that the two agree
+RECIPE = "proposal_margin=0.02,gripper_epsilon=0.1"
+
+
 def _learner_args(art, run):
     return _p(task="pick_place", method="simlauncher", bc_policy=art["bc"], sim_demos=art["demos"],
               real_demos=art["demos"], run_dir=run / "learner", warmup_steps=20, utd=1.0, publish_every=5,
-              checkpoint_every_s=3.0, max_lag_steps=5, offline_updates=5, actor_bc_init_steps=5)
+              checkpoint_every_s=3.0, max_lag_steps=5, offline_updates=5, actor_bc_init_steps=5,
+              agent_overrides=RECIPE)
 
 
 def _actor_args(art, run, tag):
     return _p(task="pick_place", method="simlauncher", mode="train", control="lockstep", bc_policy=art["bc"],
-              run_dir=run / tag, resend_after_s=1.0)
+              run_dir=run / tag, resend_after_s=1.0, agent_overrides=RECIPE)
 
 
 def _last_row(path: Path) -> dict:
