@@ -14,7 +14,7 @@
 #     rlpd_S     RLPD on the same encoder and the 20 human demos (rlpd_enc_s1_seedS)
 #     abl_M_S    an ablation of the SimLauncher run with the same settings and inputs, seed S: M is no_sim_demo
 #                (D_real and online replay only), no_real_demo (D_sim and online) or no_action_proposal (run abl_M_seedS;
-#                twenty-third round)
+#                seed 0: twenty-third round, seeds 1-2: twenty-fourth)
 #     plot       redraw launch_selection/evals.png and ablations.png from the committed CSVs
 # The sl/ibrl/rlpd stages run in the background, one core each; wait for their logs' DONE line.
 set -euo pipefail
@@ -54,7 +54,7 @@ for stage in "$@"; do case $stage in
       "SimLauncher, margin 0.02=$(seeds sl_launch_s1_margin002)" "w/o sim demos=$(seeds abl_no_sim_demo)" \
       "w/o real demos=$(seeds abl_no_real_demo)" "w/o action proposal=$(seeds abl_no_action_proposal)" \
       "RLPD, same encoder=$(seeds rlpd_enc_s1)" --bc 95 --bc-label "launch sim-BC alone (19/20)" \
-      --title "pick_place ablations, twenty-third round: evaluation success (20 trials)" --out $I/ablations.png ;;
+      --title "pick_place ablations, twenty-third and twenty-fourth rounds: evaluation success (20 trials)" --out $I/ablations.png ;;
   *) echo "unknown stage $stage (inputs, bc, evalbc, dreal, headbc, sl_S, ibrl_S, rlpd_S, abl_M_S, plot)" >&2; exit 2 ;;
 esac; done
 echo ROUND22_DONE "$@"
