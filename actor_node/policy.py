@@ -37,8 +37,9 @@ class ActorPolicy:
         self.task = task
         encoder, self.bc = load_bc_export(bc_path, task)
         self.extractor = FeatureExtractor(encoder, task)
-        self.agent_overrides = parse_agent_overrides(agent_overrides)
-        self.agent_cfg, _ = method_config(method, task, **self.agent_overrides)
+        overrides = parse_agent_overrides(agent_overrides)
+        self.agent_cfg, _ = method_config(method, task, **overrides)
+        self.agent_overrides = json.loads(json.dumps(overrides))  # tuples as lists, as weights records carry them
         self.agent = Agent(self.agent_cfg, task, self.extractor.state_dim, bc_policy=self.bc, seed=seed)
         self._spare = Agent(self.agent_cfg, task, self.extractor.state_dim, bc_policy=self.bc, seed=seed)
         self._spare.gen = self.agent.gen  # one exploration RNG stream whichever buffer acts
@@ -71,9 +72,9 @@ class ActorPolicy:
         theirs = meta.get("agent_overrides")
         if theirs is None:  # a learner from before the parameter existed: nothing to compare
             return
-        ours = json.loads(json.dumps(self.agent_overrides))  # tuples as lists, as the record carries them
-        if theirs != ours:
-            raise ValueError(f"the learner trains with agent_overrides {theirs}, this actor acts with {ours}: "
+        if theirs != self.agent_overrides:
+            raise ValueError(f"the learner trains with agent_overrides {theirs}, this actor acts with "
+                             f"{self.agent_overrides}: "
                              "start both with the same agent_overrides parameter")
 
     def try_swap(self) -> dict | None:

@@ -229,11 +229,11 @@ def parse_agent_overrides(items) -> dict:
 
     if isinstance(items, str):  # split only at commas that start a new FIELD=
         items = [s for s in re.split(r",\s*(?=[A-Za-z_]\w*\s*=)", items.strip()) if s.strip()]
-    out = {}
+    known, out = agent_fields(), {}
     for item in items:
         key, sep, raw = (s.strip() for s in item.partition("="))
-        if not sep or key not in agent_fields():
-            raise ValueError(f"agent overrides are FIELD=VALUE with FIELD one of {', '.join(sorted(agent_fields()))}; "
+        if not sep or key not in known:
+            raise ValueError(f"agent overrides are FIELD=VALUE with FIELD one of {', '.join(sorted(known))}; "
                              f"got {item!r}")
         try:
             value = yaml.safe_load(raw)

@@ -326,13 +326,19 @@ def latest_checkpoint(out: Path) -> Path | None:
     return out / json.loads(latest.read_text())["checkpoint"] if latest.is_file() else None
 
 
-def load_checkpointed_run(out: str | Path) -> "_Run":
-    """The run in ``out`` as its latest checkpoint left it (config, agent, buffers), for analysis scripts."""
+def saved_config(out: str | Path) -> tuple[Path, dict]:
+    """(latest checkpoint directory, the TrainConfig it saved, as plain JSON) of the run in ``out``."""
     out = Path(out)
     ck = latest_checkpoint(out)
     if ck is None:
         raise FileNotFoundError(f"{out}: no latest.json — not a training run directory, or no checkpoint yet")
-    saved = load_npz(ck / "loop.npz")[1]["config"]
+    return ck, load_npz(ck / "loop.npz")[1]["config"]
+
+
+def load_checkpointed_run(out: str | Path) -> "_Run":
+    """The run in ``out`` as its latest checkpoint left it (config, agent, buffers), for analysis scripts."""
+    out = Path(out)
+    _, saved = saved_config(out)
     names = {f.name for f in fields(TrainConfig)}
     cfg = TrainConfig(**{k: tuple(v) if isinstance(v, list) else v for k, v in saved.items() if k in names})
     run = _Run(replace(cfg, out_dir=str(out), resume=True), None)

@@ -12,8 +12,7 @@ import shutil
 from pathlib import Path
 
 from simlauncher.experiments.runner import machine_info
-from simlauncher.rl.arrays import load_npz
-from simlauncher.rl.train_loop import latest_checkpoint
+from simlauncher.rl.train_loop import saved_config
 
 
 def log_summary(run_dir: Path) -> dict:
@@ -31,10 +30,10 @@ def main() -> None:
     p.add_argument("dest_prefix")
     p.add_argument("--started-at", required=True, help="the commit the run was started from (git log at start)")
     a = p.parse_args()
-    ck = latest_checkpoint(a.run_dir)
-    if ck is None:
-        raise SystemExit(f"{a.run_dir}: no latest.json, not a training run directory")
-    config = load_npz(ck / "loop.npz")[1]["config"]
+    try:
+        ck, config = saved_config(a.run_dir)
+    except FileNotFoundError as exc:
+        raise SystemExit(str(exc)) from None
     for name in ("evals.csv", "episodes.csv"):
         shutil.copyfile(a.run_dir / name, f"{a.dest_prefix}.{name}")
     record = {"run_dir": str(a.run_dir), "checkpoint": ck.name, "seed": config.get("seed"), "config": config,

@@ -10,25 +10,15 @@ never loads (simlauncher/rl/train_loop.py `_demo_buffers`), and a BC export the 
 Exit status 1 when any pair differs in anything else.
 """
 import argparse
-import dataclasses
 import sys
-from pathlib import Path
 
 from simlauncher.experiments.runner import config_json
 from simlauncher.experiments.suite import load_suite
-from simlauncher.rl.arrays import load_npz
 from simlauncher.rl.methods import method_config, needs_bc
-from simlauncher.rl.train_loop import latest_checkpoint
+from simlauncher.rl.train_loop import saved_config
 from simlauncher.task_spec import get_task
 
 SKIP = {"out_dir", "resume", "progress"}
-
-
-def probe_config(run_dir: Path) -> dict:
-    ck = latest_checkpoint(run_dir)
-    if ck is None:
-        raise SystemExit(f"{run_dir}: no latest.json, not a training run directory")
-    return load_npz(ck / "loop.npz")[1]["config"]
 
 
 def unread_inputs(cfg: dict) -> set[str]:
@@ -70,7 +60,11 @@ def main() -> int:
         run_id, _, probe = pair.partition("=")
         if run_id not in runs:
             raise SystemExit(f"{run_id}: not a run of {a.suite} (see `simlauncher experiment {a.suite} --dry-run`)")
-        diffs = compare(config_json(runs[run_id].config), probe_config(Path(probe)))
+        try:
+            probe_cfg = saved_config(probe)[1]
+        except FileNotFoundError as exc:
+            raise SystemExit(str(exc)) from None
+        diffs = compare(config_json(runs[run_id].config), probe_cfg)
         print(f"{run_id} vs {probe}: " + ("same config" if not diffs else "DIFFERENT\n  " + "\n  ".join(diffs)))
         bad += bool(diffs)
     return 1 if bad else 0
