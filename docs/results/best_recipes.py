@@ -10,6 +10,7 @@ Which runs feed each row, and the round of docs/results.md that made them, is ``
 stopped before 15 000 are listed and left out of the numbers.
 """
 import argparse
+import functools
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -71,22 +72,26 @@ RECIPES = {
 
 @dataclass(frozen=True)
 class MethodCurves:
-    """One method's evaluation curves over its seeds, read once: the seeds that reached the budget (pooled at
-    their common steps) and those that stopped before it (drawn, not counted)."""
+    """One method's curves over its seeds: the seeds that reached the budget (pooled at their common steps) and
+    those that stopped before it (drawn, not counted), with the complete seeds' training episodes."""
     done: list[dict[int, float]]      # per complete seed: env step → % success
     stopped: list[dict[int, float]]
     steps: list[int]                  # the complete seeds' common steps
     success: np.ndarray               # [seed, step] % success at those steps
+    episodes: list[list[dict]]        # per complete seed: the rows of the episodes.csv beside its evals.csv
 
     @classmethod
-    def read(cls, paths) -> "MethodCurves":
+    @functools.cache   # the figure and both tables ask for the same runs; each CSV is read once
+    def read(cls, paths: tuple[str, ...]) -> "MethodCurves":
         curves = [eval_success(HERE / p) for p in paths]
-        done = [c for c in curves if max(c, default=-1) >= BUDGET]
-        stopped = [c for c in curves if max(c, default=-1) < BUDGET]
+        complete = [max(c, default=-1) >= BUDGET for c in curves]
+        done = [c for c, ok in zip(curves, complete) if ok]
+        stopped = [c for c, ok in zip(curves, complete) if not ok]
+        episodes = [read_csv(HERE / p.replace("evals.csv", "episodes.csv")) for p, ok in zip(paths, complete) if ok]
         if not done:
-            return cls(done, stopped, [], np.zeros((0, 0)))
+            return cls(done, stopped, [], np.zeros((0, 0)), episodes)
         steps, success = common_steps(done)
-        return cls(done, stopped, steps, np.array(success))
+        return cls(done, stopped, steps, np.array(success), episodes)
 
     def firsts(self) -> list[int | None]:
         """Each complete seed's first step at 100 %."""
@@ -126,15 +131,6 @@ COLOURS = {"SimLauncher": "C0", "IBRL": "C1", "RLPD": "C2", "SimLauncher without
 RESET_S, CONTROL_HZ = 10.0, 10.0   # robot clock: 10 Hz control plus an assumed 10 s reset per episode (suite default)
 
 
-def training_curves(paths) -> dict[int, list[dict]]:
-    """Each complete seed's training episodes (the ``episodes.csv`` beside its ``evals.csv``), by seed index."""
-    out = {}
-    for i, p in enumerate(paths):
-        if max(eval_success(HERE / p), default=-1) >= BUDGET:
-            out[i] = read_csv(HERE / p.replace("evals.csv", "episodes.csv"))
-    return out
-
-
 def plot_evals(ax, recipe: Recipe) -> None:
     for method, paths in recipe.runs.items():
         c = MethodCurves.read(paths)
@@ -155,13 +151,13 @@ def plot_evals(ax, recipe: Recipe) -> None:
 def plot_training(ax, recipe: Recipe) -> None:
     """Running success of the training episodes (latest 20) against robot minutes, mean and min–max over seeds."""
     for method, paths in recipe.runs.items():
-        per_seed = training_curves(paths)
+        per_seed = MethodCurves.read(paths).episodes
         if not per_seed:
             continue
-        last = max(robot_seconds(rows, CONTROL_HZ, RESET_S)[-1] for rows in per_seed.values())
+        last = max(robot_seconds(rows, CONTROL_HZ, RESET_S)[-1] for rows in per_seed)
         grid = np.linspace(0, last, 300)
         vals = np.stack([on_grid(robot_seconds(r, CONTROL_HZ, RESET_S), [x["success_rate"] for x in r], grid)
-                         for r in per_seed.values()]) * 100
+                         for r in per_seed]) * 100
         every = ~np.isnan(vals).any(0)   # where every seed has finished an episode
         ax.plot(grid[every] / 60, vals[:, every].mean(0), color=COLOURS.get(method), lw=1.2, label=method)
         if len(per_seed) > 1:
@@ -174,7 +170,7 @@ def training_rows(task: str, recipe: Recipe) -> list[str]:
     """The training episodes per method: all successes, the last 20, and the robot minutes the 15 000 steps took."""
     rows = []
     for method, paths in recipe.runs.items():
-        per_seed = list(training_curves(paths).values())
+        per_seed = MethodCurves.read(paths).episodes
         if not per_seed:
             continue
         share = [100 * np.mean([r["success"] for r in rows]) for rows in per_seed]
