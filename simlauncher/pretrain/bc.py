@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -217,11 +218,8 @@ def _config_from_run(run_dir: Path) -> BCConfig:
     return BCConfig(**{**c, "augment": AugmentConfig(**c["augment"]), "head_hidden": tuple(c["head_hidden"])})
 
 
-def export_bc_checkpoint(run_dir: str | Path, step: int, out: str | Path) -> Path:
-    """Export the checkpoint of ``step`` in a BC run directory (an intermediate point of a longer run) the way
-    the run's own final export is written; the meta records where it came from (demo counts are not known here)."""
-    run_dir = Path(run_dir)
-    cfg = _config_from_run(run_dir)
+def _checkpoint_model(run_dir: Path, cfg: BCConfig, step: int) -> VisuomotorBC:
+    """The model of the checkpoint at ``step`` of a BC run directory (a clear error when there is none)."""
     ckpt = run_dir / "checkpoints" / f"ckpt_{step:09d}.rec"
     if not ckpt.is_file():
         have = sorted(p.name for p in (run_dir / "checkpoints").glob("ckpt_*.rec"))
@@ -229,9 +227,30 @@ def export_bc_checkpoint(run_dir: str | Path, step: int, out: str | Path) -> Pat
     model = VisuomotorBC(get_task(cfg.task), cfg)
     opt = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
     _restore(ckpt, model, opt)
+    return model
+
+
+def export_bc_checkpoint(run_dir: str | Path, step: int | Sequence[int], out: str | Path) -> Path:
+    """Export the checkpoint of ``step`` in a BC run directory (an intermediate point of a longer run) the way
+    the run's own final export is written; the meta records where it came from (demo counts are not known here).
+
+    Several steps export the mean of those checkpoints' weights: tail averaging of the constant-learning-rate
+    iterates (Polyak & Juditsky 1992; SWA, Izmailov et al. 2018), which damps the checkpoint-to-checkpoint
+    swings of a BC trained at a fixed rate. The model has no batch-norm statistics to recompute (LayerNorm only)."""
+    run_dir = Path(run_dir)
+    cfg = _config_from_run(run_dir)
+    steps = [int(step)] if isinstance(step, (int, np.integer)) else sorted({int(s) for s in step})
+    if not steps:
+        raise ValueError(f"{run_dir}: no checkpoint steps given to export")
+    model = _checkpoint_model(run_dir, cfg, steps[0])
+    if len(steps) > 1:
+        states = [model.state_dict()] + [_checkpoint_model(run_dir, cfg, s).state_dict() for s in steps[1:]]
+        model.load_state_dict({k: torch.stack([st[k].float() for st in states]).mean(0).to(v.dtype)
+                               for k, v in states[0].items()})
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    return _export(out, model, cfg, step, exported_from=str(run_dir))
+    meta = {"averaged_steps": steps} if len(steps) > 1 else {}
+    return _export(out, model, cfg, steps[-1], exported_from=str(run_dir), **meta)
 
 
 def json_safe(d):

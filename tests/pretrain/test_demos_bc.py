@@ -82,6 +82,17 @@ def test_bc_overfits_a_handful_of_demos_and_exports(demos, tmp_path):
     assert not torch.equal(mid.act_tensor(x), policy.act_tensor(x))
     with pytest.raises(FileNotFoundError, match="no checkpoint at step 99"):
         export_bc_checkpoint(tmp_path / "bc", 99, tmp_path / "ck99.rec")
+    # several steps export the mean of their weights (tail averaging), every tensor of encoder and head
+    task = get_task("pick_place")
+    avg_path = export_bc_checkpoint(tmp_path / "bc", [125, 250], tmp_path / "avg.rec")
+    (enc_a, pol_a), (enc_m, pol_m), (enc_f, pol_f) = (load_bc_export(p, task) for p in
+                                                      (avg_path, tmp_path / "ck125.rec", tmp_path / "ck250.rec"))
+    for avg, mid_m, fin_m in ((enc_a, enc_m, enc_f), (pol_a.head, pol_m.head, pol_f.head)):
+        mid_sd, fin_sd = mid_m.state_dict(), fin_m.state_dict()
+        for k, v in avg.state_dict().items():
+            torch.testing.assert_close(v, (mid_sd[k] + fin_sd[k]) / 2)
+    with pytest.raises(FileNotFoundError, match="no checkpoint at step 99"):
+        export_bc_checkpoint(tmp_path / "bc", [125, 99], tmp_path / "avg99.rec")
 
 
 def test_bad_bags_give_one_clear_error(demos, tmp_path):

@@ -1,12 +1,26 @@
-"""Export one BC checkpoint of a run directory as a BC export, to evaluate an intermediate step.
+"""Export one BC checkpoint of a run directory as a BC export, to evaluate an intermediate step, or the mean of
+several checkpoints' weights (tail averaging).
 
     .venv/bin/python docs/results/table2/export_ckpt.py RUN_DIR STEP OUT.rec
-
+    .venv/bin/python docs/results/table2/export_ckpt.py RUN_DIR FIRST-LAST OUT.rec   # every saved checkpoint in
+                                                                                    # [FIRST, LAST], averaged
 (simlauncher.pretrain.bc.export_bc_checkpoint; the run's config.json gives the architecture)"""
+import re
 import sys
+from pathlib import Path
 
 from simlauncher.pretrain.bc import export_bc_checkpoint
 
 if len(sys.argv) != 4:
     raise SystemExit(__doc__)
-print(export_bc_checkpoint(sys.argv[1], int(sys.argv[2]), sys.argv[3]))
+run_dir, which, out = sys.argv[1:]
+if m := re.fullmatch(r"(\d+)-(\d+)", which):
+    first, last = int(m[1]), int(m[2])
+    saved = [int(p.stem.split("_")[1]) for p in (Path(run_dir) / "checkpoints").glob("ckpt_*.rec")]
+    steps = sorted(s for s in saved if first <= s <= last)
+    if not steps:
+        raise SystemExit(f"{run_dir}: no saved checkpoint in [{first}, {last}] (saved: {sorted(saved)})")
+    print(f"averaging {len(steps)} checkpoints: {steps}")
+    print(export_bc_checkpoint(run_dir, steps, out))
+else:
+    print(export_bc_checkpoint(run_dir, int(which), out))
