@@ -11,8 +11,8 @@
 #     eval200_S_STEP  export that checkpoint, then insert_phases.py on the 20 evaluation scenes in `real`
 #     avg200_S / avglat_S  the mean of the second half's checkpoints (export_ckpt.py FIRST-LAST: 3250-6000 of a
 #                     bc200 run, 1750-3000 of the nineteenth round's 100-demo bclat run), then as eval200
-#     launch          the launch selection over the two 200-demo BC seeds (10 rollouts each in `real`), the chosen
-#                     one's D_real to 20 successes, IBRL's human-BC head on its encoder (launch_round.sh)
+#     launch          the launch selection over the four averaged BCs (CANDS; 10 rollouts each in `real`), the
+#                     chosen one's D_real to 20 successes, IBRL's human-BC head on its encoder (launch_round.sh)
 #     sl_N / ibrl_N   SimLauncher with pick_insert's recipe (margin 0.02, gripper CQL 0.5) / IBRL (margin 0.02)
 #                     from the chosen BC, seed N, 15 000 steps, into runs/probe25 (the twentieth round's settings)
 set -euo pipefail
@@ -20,7 +20,10 @@ cd "$(dirname "$0")/../../.."   # the repository root
 export MUJOCO_GL=egl OMP_NUM_THREADS=1
 P=".venv/bin/python -m simlauncher.cli"; D=${D:-runs/exp/pick_insert}; OUTD=docs/results/probes/insert_bc200
 L=docs/results/probes/insert_slot/profiles/twin_latency1.yaml
-SEL=runs/exp/pick_insert_sel25; SIMS="$D/dslot_lat1_128 $D/dslot_lat1s2_128"   # the RL's D_sim: the BC's 200 demos
+SEL=runs/exp/pick_insert_sel25; SIMS="$D/dslot_lat1_128 $D/dslot_lat1s2_128"   # the RL's D_sim: all 200 latency-1 demos
+# the launch candidates: the four averaged BCs (two 100-demo seeds, two 200-demo seeds), in this order
+CANDS=($D/bc_slotlat128_s0/bc_avg1750-3000.rec $D/bc_slotlat128_s1/bc_avg1750-3000.rec
+       $D/bc_slotlat200_s0/bc_avg3250-6000.rec $D/bc_slotlat200_s1/bc_avg3250-6000.rec)
 mkdir -p $OUTD
 for stage in "$@"; do case $stage in
   dlat2)
@@ -41,8 +44,8 @@ for stage in "$@"; do case $stage in
     [ -f $E ] || .venv/bin/python docs/results/table2/export_ckpt.py $R $span $E
     [ -f $F ] || .venv/bin/python docs/results/probes/insert_phases.py --policy $E --profile real --episodes 20 --image-size 128 --out $F ;;
   launch)
-    HUMAN=$D/human0_funnel128 TASK=pick_insert IMAGE_SIZE=128 SIM=$SIMS OUT=runs/probe25 TAG=lat200 NO_RL=1 \
-      docs/results/probes/launch_round.sh $SEL $D/bc_slotlat200_s0/bc_policy.rec $D/bc_slotlat200_s1/bc_policy.rec ;;
+    HUMAN=$D/human0_funnel128 TASK=pick_insert IMAGE_SIZE=128 SIM=$SIMS OUT=runs/probe25 TAG=avg NO_RL=1 \
+      docs/results/probes/launch_round.sh $SEL "${CANDS[@]}" ;;
   sl_*|ibrl_*)
     IFS=_ read -r method n <<< "$stage"; sfx=$([ "$n" = 0 ] || echo _s$n)
     best=$(sed -n 's/^chosen: candidate \([0-9]*\).*/\1/p' $SEL/selection.log)
@@ -50,8 +53,8 @@ for stage in "$@"; do case $stage in
     run() { env OUT=runs/probe25 TASK=pick_insert IMAGE_SIZE=128 SIM="$SIMS" SEED=$n STEPS=15000 \
       docs/results/probes/warm_probe_run.sh "$@" --agent gripper_epsilon=0.1 --agent proposal_margin=0.02 --eval-every 1000; }
     case $method in
-      sl) BC=$D/bc_slotlat200_s$best/bc_policy.rec REAL="$SEL/sel_$best/*" run sl_lat200_margin002_gcql05$sfx --agent gripper_cql_weight=0.5 ;;
-      ibrl) METHOD=ibrl BC=$SEL/bc_human.rec REAL="$D/human0_funnel128/*" run ibrl_lat200_margin002$sfx ;;
+      sl) BC=${CANDS[$best]} REAL="$SEL/sel_$best/*" run sl_avg_margin002_gcql05$sfx --agent gripper_cql_weight=0.5 ;;
+      ibrl) METHOD=ibrl BC=$SEL/bc_human.rec REAL="$D/human0_funnel128/*" run ibrl_avg_margin002$sfx ;;
     esac ;;
   *) echo "unknown stage $stage (dlat2, bc200_S, eval200_S_STEP, avg200_S, avglat_S, launch, sl_N, ibrl_N)" >&2; exit 2 ;;
 esac; done
