@@ -11,6 +11,8 @@
 #     eval200_S_STEP  export that checkpoint, then insert_phases.py on the 20 evaluation scenes in `real`
 #     avg200_S / avglat_S  the mean of the second half's checkpoints (export_ckpt.py FIRST-LAST: 3250-6000 of a
 #                     bc200 run, 1750-3000 of the nineteenth round's 100-demo bclat run), then as eval200
+#     lat1twin        every last-step and averaged BC above on the 20 evaluation scenes in the latency-1 twin (no
+#                     robot time: can the twin choose among BCs?)
 #     launch          the launch selection over the four averaged BCs (CANDS; 10 rollouts each in `real`), the
 #                     chosen one's D_real to 20 successes, IBRL's human-BC head on its encoder (launch_round.sh)
 #     sl_N / ibrl_N   SimLauncher with pick_insert's recipe (margin 0.02, gripper CQL 0.5) / IBRL (margin 0.02)
@@ -43,6 +45,11 @@ for stage in "$@"; do case $stage in
     E=$R/bc_avg$span.rec; F=$OUTD/phases_${kind}_s${s}_real.json
     [ -f $E ] || .venv/bin/python docs/results/table2/export_ckpt.py $R $span $E
     [ -f $F ] || .venv/bin/python docs/results/probes/insert_phases.py --policy $E --profile real --episodes 20 --image-size 128 --out $F ;;
+  lat1twin)
+    for E in $D/bc_slotlat128_s{0,1}/bc_policy.rec $D/bc_slotlat200_s{0,1}/bc_policy.rec "${CANDS[@]}"; do
+      F=$OUTD/lat1twin_$(basename $(dirname $E))_$(basename $E .rec).json
+      [ -f $F ] || .venv/bin/python docs/results/probes/insert_phases.py --policy $E --profile $L --episodes 20 --image-size 128 --out $F
+    done ;;
   launch)
     HUMAN=$D/human0_funnel128 TASK=pick_insert IMAGE_SIZE=128 SIM=$SIMS OUT=runs/probe25 TAG=avg NO_RL=1 \
       docs/results/probes/launch_round.sh $SEL "${CANDS[@]}" ;;
@@ -56,6 +63,6 @@ for stage in "$@"; do case $stage in
       sl) BC=${CANDS[$best]} REAL="$SEL/sel_$best/*" run sl_avg_margin002_gcql05$sfx --agent gripper_cql_weight=0.5 ;;
       ibrl) METHOD=ibrl BC=$SEL/bc_human.rec REAL="$D/human0_funnel128/*" run ibrl_avg_margin002$sfx ;;
     esac ;;
-  *) echo "unknown stage $stage (dlat2, bc200_S, eval200_S_STEP, avg200_S, avglat_S, launch, sl_N, ibrl_N)" >&2; exit 2 ;;
+  *) echo "unknown stage $stage (dlat2, bc200_S, eval200_S_STEP, avg200_S, avglat_S, lat1twin, launch, sl_N, ibrl_N)" >&2; exit 2 ;;
 esac; done
 echo ROUND25_DONE "$@"
