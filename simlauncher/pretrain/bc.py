@@ -22,7 +22,7 @@ import torch.nn.functional as F
 from simlauncher.nn.augment import AugmentConfig, Augmenter
 from simlauncher.nn.encoder import EncoderConfig, ImageEncoder
 from simlauncher.nn.heads import BCHead, BCPolicy, gripper_index
-from simlauncher.pretrain.runs import RunDir
+from simlauncher.pretrain.runs import RunDir, saved_checkpoint_steps
 from simlauncher.pretrain.storage import StorageError, load_arrays, save_arrays
 from simlauncher.task_spec import TaskSpec, get_task
 
@@ -222,8 +222,8 @@ def _checkpoint_model(run_dir: Path, cfg: BCConfig, step: int) -> VisuomotorBC:
     """The model of the checkpoint at ``step`` of a BC run directory (a clear error when there is none)."""
     ckpt = run_dir / "checkpoints" / f"ckpt_{step:09d}.rec"
     if not ckpt.is_file():
-        have = sorted(p.name for p in (run_dir / "checkpoints").glob("ckpt_*.rec"))
-        raise FileNotFoundError(f"{ckpt}: no checkpoint at step {step}; the run has {have or 'none'}")
+        have = saved_checkpoint_steps(run_dir)
+        raise FileNotFoundError(f"{ckpt}: no checkpoint at step {step}; the run has steps {have or 'none'}")
     model = VisuomotorBC(get_task(cfg.task), cfg)
     opt = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
     _restore(ckpt, model, opt)

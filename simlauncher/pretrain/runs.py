@@ -84,11 +84,17 @@ class RunDir:
         return self.path / "checkpoints" / f"ckpt_{step:09d}.rec"
 
     def latest_checkpoint(self) -> Path | None:
-        ckpts = sorted(p for p in (self.path / "checkpoints").glob("ckpt_*.rec") if re.fullmatch(r"ckpt_\d+\.rec", p.name))
-        return ckpts[-1] if ckpts else None
+        steps = saved_checkpoint_steps(self.path)
+        return self.checkpoint_path(steps[-1]) if steps else None
 
     def plot(self, title: str | None = None) -> Path | None:
         return plot_curves(self.read_log(), self.path / "curves.png", title or self.stage)
+
+
+def saved_checkpoint_steps(run_path: str | Path) -> list[int]:
+    """The steps of the ``checkpoints/ckpt_<step>.rec`` files in a run directory, ascending (none: empty)."""
+    names = (p.name for p in (Path(run_path) / "checkpoints").glob("ckpt_*.rec"))
+    return sorted(int(m[1]) for n in names if (m := re.fullmatch(r"ckpt_(\d+)\.rec", n)))
 
 
 def plot_curves(log: list[dict], out: Path, title: str) -> Path | None:

@@ -7,19 +7,19 @@ several checkpoints' weights (tail averaging).
 (simlauncher.pretrain.bc.export_bc_checkpoint; the run's config.json gives the architecture)"""
 import re
 import sys
-from pathlib import Path
 
 from simlauncher.pretrain.bc import export_bc_checkpoint
+from simlauncher.pretrain.runs import saved_checkpoint_steps
 
 if len(sys.argv) != 4:
     raise SystemExit(__doc__)
 run_dir, which, out = sys.argv[1:]
 if m := re.fullmatch(r"(\d+)-(\d+)", which):
     first, last = int(m[1]), int(m[2])
-    saved = [int(p.stem.split("_")[1]) for p in (Path(run_dir) / "checkpoints").glob("ckpt_*.rec")]
-    steps = sorted(s for s in saved if first <= s <= last)
+    saved = saved_checkpoint_steps(run_dir)
+    steps = [s for s in saved if first <= s <= last]
     if not steps:
-        raise SystemExit(f"{run_dir}: no saved checkpoint in [{first}, {last}] (saved: {sorted(saved)})")
+        raise SystemExit(f"{run_dir}: no saved checkpoint in [{first}, {last}] (saved: {saved or 'none'})")
     print(f"averaging {len(steps)} checkpoints: {steps}")
     print(export_bc_checkpoint(run_dir, steps, out))
 else:
