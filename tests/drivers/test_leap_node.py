@@ -41,8 +41,14 @@ def test_delta_commands_frozen_joints_and_torque_off(node_procs, rclpy_context, 
     action[TASK.action_names.index("d_leap_joint0")] = 1.0
     action[TASK.action_names.index("d_leap_joint12")] = -1.0
     probe.send(T.command, TASK, action, steps=5)
-    probe.spin(0.5)
-    q = dict(zip(probe.latest[HAND_TOPIC].name, probe.latest[HAND_TOPIC].position))
+
+    def hand():
+        return dict(zip(probe.latest[HAND_TOPIC].name, probe.latest[HAND_TOPIC].position))
+
+    # wait for the fifth step to show (a fixed 0.5 s was too short with the nodes starved of CPU)
+    probe.wait(lambda: hand()["leap_joint0"] > 0.9, 10, "the five delta commands in the hand's joint_states")
+    probe.spin(0.3)  # and nothing further arrives
+    q = hand()
     assert q["leap_joint0"] == pytest.approx(1.0, abs=0.02)  # 5 steps x 0.2 rad (sim_node max_hand_step_rad)
     assert q["leap_joint12"] == pytest.approx(-0.349, abs=0.02)  # clipped at the twin's lower limit
     assert q["leap_joint8"] == pytest.approx(0.3, abs=0.01)  # frozen at its configured position
