@@ -22,7 +22,7 @@ import torch.nn.functional as F
 from simlauncher.nn.augment import AugmentConfig, Augmenter
 from simlauncher.nn.encoder import EncoderConfig, ImageEncoder
 from simlauncher.nn.heads import BCHead, BCPolicy, gripper_index
-from simlauncher.pretrain.runs import RunDir, saved_checkpoint_steps
+from simlauncher.pretrain.runs import RunDir, checkpoint_file, saved_checkpoint_steps
 from simlauncher.pretrain.storage import StorageError, load_arrays, save_arrays
 from simlauncher.task_spec import TaskSpec, get_task
 
@@ -220,7 +220,7 @@ def _config_from_run(run_dir: Path) -> BCConfig:
 
 def _checkpoint_model(run_dir: Path, cfg: BCConfig, step: int) -> VisuomotorBC:
     """The model of the checkpoint at ``step`` of a BC run directory (a clear error when there is none)."""
-    ckpt = run_dir / "checkpoints" / f"ckpt_{step:09d}.rec"
+    ckpt = checkpoint_file(run_dir, step)
     if not ckpt.is_file():
         have = saved_checkpoint_steps(run_dir)
         raise FileNotFoundError(f"{ckpt}: no checkpoint at step {step}; the run has steps {have or 'none'}")

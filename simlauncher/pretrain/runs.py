@@ -81,7 +81,7 @@ class RunDir:
         self.log_path.write_text("".join(json.dumps(r) + "\n" for r in keep))
 
     def checkpoint_path(self, step: int) -> Path:
-        return self.path / "checkpoints" / f"ckpt_{step:09d}.rec"
+        return checkpoint_file(self.path, step)
 
     def latest_checkpoint(self) -> Path | None:
         steps = saved_checkpoint_steps(self.path)
@@ -89,6 +89,11 @@ class RunDir:
 
     def plot(self, title: str | None = None) -> Path | None:
         return plot_curves(self.read_log(), self.path / "curves.png", title or self.stage)
+
+
+def checkpoint_file(run_path: str | Path, step: int) -> Path:
+    """Where a run directory keeps (or would keep) its checkpoint of ``step``."""
+    return Path(run_path) / "checkpoints" / f"ckpt_{step:09d}.rec"
 
 
 def saved_checkpoint_steps(run_path: str | Path) -> list[int]:

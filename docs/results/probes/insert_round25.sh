@@ -27,6 +27,8 @@ SEL=runs/exp/pick_insert_sel25; SIMS="$D/dslot_lat1_128 $D/dslot_lat1s2_128"   #
 CANDS=($D/bc_slotlat128_s0/bc_avg1750-3000.rec $D/bc_slotlat128_s1/bc_avg1750-3000.rec
        $D/bc_slotlat200_s0/bc_avg3250-6000.rec $D/bc_slotlat200_s1/bc_avg3250-6000.rec)
 mkdir -p $OUTD
+phases() {  # POLICY PROFILE OUT.json: the 20 evaluation scenes, unless OUT.json exists
+  [ -f $3 ] || .venv/bin/python docs/results/probes/insert_phases.py --policy $1 --profile $2 --episodes 20 --image-size 128 --out $3; }
 for stage in "$@"; do case $stage in
   dlat2)
     $P pretrain collect --out $D/states_slot_lat1_s2 --task pick_insert --profile $L --source expert --expert-approach funnel_slot --episodes 100 --workers 1 --seed 2
@@ -38,17 +40,17 @@ for stage in "$@"; do case $stage in
   eval200_*)
     IFS=_ read -r _ s step <<< "$stage"; R=$D/bc_slotlat200_s$s; E=$R/bc_step$step.rec; F=$OUTD/phases_s${s}_${step}_real.json
     [ -f $E ] || .venv/bin/python docs/results/table2/export_ckpt.py $R $step $E
-    [ -f $F ] || .venv/bin/python docs/results/probes/insert_phases.py --policy $E --profile real --episodes 20 --image-size 128 --out $F ;;
+    phases $E real $F ;;
   avg200_*|avglat_*)
     kind=${stage%%_*}; s=${stage#*_}
     case $kind in avg200) R=$D/bc_slotlat200_s$s; span=3250-6000 ;; avglat) R=$D/bc_slotlat128_s$s; span=1750-3000 ;; esac
     E=$R/bc_avg$span.rec; F=$OUTD/phases_${kind}_s${s}_real.json
     [ -f $E ] || .venv/bin/python docs/results/table2/export_ckpt.py $R $span $E
-    [ -f $F ] || .venv/bin/python docs/results/probes/insert_phases.py --policy $E --profile real --episodes 20 --image-size 128 --out $F ;;
+    phases $E real $F ;;
   lat1twin)
     for E in $D/bc_slotlat128_s{0,1}/bc_policy.rec $D/bc_slotlat200_s{0,1}/bc_policy.rec "${CANDS[@]}"; do
       F=$OUTD/lat1twin_$(basename $(dirname $E))_$(basename $E .rec).json
-      [ -f $F ] || .venv/bin/python docs/results/probes/insert_phases.py --policy $E --profile $L --episodes 20 --image-size 128 --out $F
+      phases $E $L $F
     done ;;
   launch)
     HUMAN=$D/human0_funnel128 TASK=pick_insert IMAGE_SIZE=128 SIM=$SIMS OUT=runs/probe25 TAG=avg NO_RL=1 \
