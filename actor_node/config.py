@@ -48,6 +48,9 @@ class ActorConfig:
     """Time limit in control steps (0: the task's TaskSpec.max_episode_steps); reaching it truncates."""
     max_episodes: int = 0
     """Stop after this many episodes (0: run until Ctrl-C)."""
+    max_env_steps: int = 0
+    """Stop at the end of the episode in which this actor session's env steps reach this count (0: no limit);
+    issue 9's budget is 15 000 (25 robot-minutes at 10 Hz). The episode running then is finished, not cut."""
     collect_successes: int = 20
     """collect mode: stop after this many successful BC rollouts (paper: 20 real rollouts)."""
     seed: int = 0
@@ -80,6 +83,9 @@ class ActorConfig:
 
     def __post_init__(self) -> None:
         check_priorities(self.realtime_priority, self.realtime_worker_priority)
+        if self.max_episodes < 0 or self.max_env_steps < 0:
+            raise ValueError(f"max_episodes and max_env_steps must be ≥ 0 (0: no limit), got "
+                             f"{self.max_episodes} and {self.max_env_steps}")
         if self.drain_timeout_s < 0:
             raise ValueError(f"drain_timeout_s must be ≥ 0, got {self.drain_timeout_s}")
         if not 0.0 <= self.command_delay_ms < 1000.0:

@@ -346,6 +346,7 @@ class ActorCore:
         else:
             self._write_csv_row(row, "")
         stop = (self.cfg.max_episodes and self.episodes >= self.cfg.max_episodes) or \
+               (self.cfg.max_env_steps and self.env_steps >= self.cfg.max_env_steps) or \
                (self.cfg.mode == "collect" and self.successes >= self.cfg.collect_successes)
         return StepOutput(episode=summary, reset=not stop, stop=bool(stop))
 

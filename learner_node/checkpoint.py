@@ -37,15 +37,35 @@ def save_checkpoint(root: Path, agent_arrays: dict, buffers: dict, state: dict) 
 
 def load_checkpoint(root: Path, buffer_cls) -> tuple[dict, dict, dict] | None:
     """(agent arrays, buffers by name, learner state) or None when no checkpoint exists."""
+    final = _committed(root)
+    if final is None:
+        return None
+    agent, state = _agent_and_state(final)
+    buffers = {p.stem[len("buffer_"):]: buffer_cls.load(p) for p in sorted(final.glob("buffer_*.npz"))}
+    return agent, buffers, state
+
+
+def load_agent_checkpoint(root: Path) -> tuple[dict, dict]:
+    """(agent arrays, learner state) of a learner run dir, without its buffers (evaluation, analysis).
+
+    Raises ``FileNotFoundError`` saying what is missing when the run dir holds no checkpoint."""
+    final = _committed(root)
+    if final is None:
+        raise FileNotFoundError(f"{root}: no learner checkpoint (no {Path(root) / 'checkpoint'}); pass the learner's "
+                                "run_dir, where it writes one every checkpoint_every_s and at shutdown")
+    return _agent_and_state(final)
+
+
+def _committed(root: Path) -> Path | None:
     final = Path(root) / "checkpoint"
-    if not final.exists():
-        old = Path(root) / "checkpoint.old"  # crash between the two renames
-        if not old.exists():
-            return None
-        final = old
+    if final.exists():
+        return final
+    old = Path(root) / "checkpoint.old"  # crash between the two renames
+    return old if old.exists() else None
+
+
+def _agent_and_state(final: Path) -> tuple[dict, dict]:
     if not (final / "learner.json").exists():
         raise FileNotFoundError(f"checkpoint {final} is incomplete (no learner.json); delete it to start fresh")
     state = json.loads((final / "learner.json").read_text())
-    agent = read_record_file(final / "agent.slrc", expect_kind=Kind.CHECKPOINT).tensors
-    buffers = {p.stem[len("buffer_"):]: buffer_cls.load(p) for p in sorted(final.glob("buffer_*.npz"))}
-    return agent, buffers, state
+    return read_record_file(final / "agent.slrc", expect_kind=Kind.CHECKPOINT).tensors, state

@@ -3,6 +3,7 @@
   simlauncher experiment <suite.yaml> [--workers 2] [--only main pick_place] [--dry-run] [--report-only]
   simlauncher experiment rollouts --bc <export> --out <dir> [--successes 20 --profile real ...]   (D_real)
   simlauncher experiment head-bc <bags...> --encoder <export> --out <file.rec>                    (IBRL's BC)
+  simlauncher experiment eval-learner --learner <learner run_dir> [--trials 20 --out F.json]  (a ROS run's agent)
 
 After the runs (and with --report-only, at any time, also while runs are going), the suite's CSVs, PNG
 learning curves and ``summary.md`` tables are written under the suite's ``results_dir``.
@@ -15,6 +16,7 @@ import sys
 
 from simlauncher.config_docs import add_dataclass_args, dataclass_from_args
 from simlauncher.experiments.artifacts import HeadBCConfig, RolloutConfig
+from simlauncher.experiments.learner_eval import LearnerEvalConfig
 
 
 def _add_fields(p: argparse.ArgumentParser, cls) -> None:
@@ -29,7 +31,8 @@ def _build(cls, ns):
 def _suite_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="simlauncher experiment", description=__doc__.split("\n\n")[0],
                                 epilog="subcommands: `rollouts` (D_real from BC rollouts), `head-bc` (IBRL's BC head "
-                                       "on the frozen sim encoder); `simlauncher experiment rollouts --help`.")
+                                       "on the frozen sim encoder), `eval-learner` (evaluation trials of a learner "
+                                       "node's checkpoint); `simlauncher experiment rollouts --help`.")
     p.add_argument("suite", help="suite YAML (configs/experiments/*.yaml)")
     p.add_argument("--workers", type=int, default=None, help="worker processes (default: the suite's `workers`, 2)")
     p.add_argument("--only", nargs="*", default=[], help="run only runs whose id contains every one of these substrings")
@@ -85,9 +88,22 @@ def _head_bc(argv: list[str]) -> int:
     return 0
 
 
+def _eval_learner(argv: list[str]) -> int:
+    from simlauncher.experiments.learner_eval import evaluate_learner
+
+    p = _sub_parser("eval-learner", LearnerEvalConfig, "evaluation trials of the agent in a learner node's checkpoint, "
+                    "on the scenes of `simlauncher train`'s evaluations (deterministic, as the actor's eval mode)")
+    p.add_argument("--out", default=None, help="also write the summary to this JSON file")
+    ns = p.parse_args(argv)
+    if not ns.learner:
+        p.error("--learner is required (the learner node's run_dir)")
+    print(json.dumps(evaluate_learner(_build(LearnerEvalConfig, ns), ns.out), indent=2))
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
-    handler = {"rollouts": _rollouts, "head-bc": _head_bc}.get(argv[0] if argv else "", _run_suite)
+    handler = {"rollouts": _rollouts, "head-bc": _head_bc, "eval-learner": _eval_learner}.get(argv[0] if argv else "", _run_suite)
     if handler is not _run_suite:
         argv = argv[1:]
     try:

@@ -87,6 +87,21 @@ def test_collect_mode_stops_after_enough_successes(tmp_path):
     assert core.outbox.pending == 0  # collect mode sends nothing to a learner
 
 
+def test_step_budget_stops_at_the_end_of_the_episode_that_reaches_it(tmp_path):
+    core = _core(tmp_path, max_env_steps=3)
+    core.offer_weights({"value": np.array([0.0], np.float32)}, {"version": 0})
+    core.start_episode(_obs(0))
+    assert not core.on_observation(_obs(1)).stop
+    first = core.on_observation(_obs(2, success=True))  # 2 steps: under the budget, next episode starts
+    assert first.reset and not first.stop
+    core.start_episode(_obs(0))
+    assert core.on_observation(_obs(1)).episode is None  # step 3 reached mid-episode: the episode goes on
+    last = core.on_observation(_obs(2, success=True))
+    assert last.stop and not last.reset and core.env_steps == 4
+    rows = list(csv.DictReader(open(tmp_path / "episodes.csv")))
+    assert [r["env_steps"] for r in rows] == ["2", "4"]
+
+
 def test_timing_parameters_are_validated_with_their_names(tmp_path):
     import pytest
 
@@ -94,6 +109,8 @@ def test_timing_parameters_are_validated_with_their_names(tmp_path):
 
     with pytest.raises(ValueError, match="realtime_priority"):
         ActorConfig(bc_policy="unused", run_dir=str(tmp_path), realtime_priority=120)
+    with pytest.raises(ValueError, match="max_env_steps"):
+        ActorConfig(bc_policy="unused", run_dir=str(tmp_path), max_env_steps=-1)
     with pytest.raises(ValueError, match="command_delay_ms"):
         ActorConfig(bc_policy="unused", run_dir=str(tmp_path), command_delay_ms=-1.0)
     with pytest.raises(ValueError, match="realtime_worker_priority"):  # workers must stay below the loop
