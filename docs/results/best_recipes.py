@@ -1,8 +1,8 @@
 """Issue #9's goal, task by task, over the best recipe found for each (README "Where each task stands"), from the
 committed evaluation CSVs: the Table I analog (the step by which every SimLauncher seed has had a 100 % checkpoint,
 and each method's success there), success at 15 000 env steps and averaged over 3000-15 000 (mean ± std over the
-seeds that reached 15 000; 20 evaluation trials per checkpoint), and two panels per task: the evaluation curves
-against env steps, and the training episodes' running success (latest 20) against robot minutes.
+seeds that reached 15 000; 20 evaluation trials per checkpoint), and three panels per task: the evaluation curves
+against env steps, and the training episodes' running success and running length (latest 20) against robot minutes.
 
     .venv/bin/python docs/results/best_recipes.py --out docs/results/best_recipes.png
 
@@ -148,22 +148,23 @@ def plot_evals(ax, recipe: Recipe) -> None:
     ax.set(xlabel="env steps (10 Hz)", ylim=(0, 102))
 
 
-def plot_training(ax, recipe: Recipe) -> None:
-    """Running success of the training episodes (latest 20) against robot minutes, mean and min–max over seeds."""
+def plot_training(ax, recipe: Recipe, key: str = "success_rate", scale: float = 100.0) -> None:
+    """A running statistic of the training episodes (latest 20; ``key`` of episodes.csv, times ``scale``) against
+    robot minutes, mean and min–max over seeds."""
     for method, paths in recipe.runs.items():
         per_seed = MethodCurves.read(paths).episodes
         if not per_seed:
             continue
         last = max(robot_seconds(rows, CONTROL_HZ, RESET_S)[-1] for rows in per_seed)
         grid = np.linspace(0, last, 300)
-        vals = np.stack([on_grid(robot_seconds(r, CONTROL_HZ, RESET_S), [x["success_rate"] for x in r], grid)
-                         for r in per_seed]) * 100
+        vals = np.stack([on_grid(robot_seconds(r, CONTROL_HZ, RESET_S), [x[key] for x in r], grid)
+                         for r in per_seed]) * scale
         every = ~np.isnan(vals).any(0)   # where every seed has finished an episode
         ax.plot(grid[every] / 60, vals[:, every].mean(0), color=COLOURS.get(method), lw=1.2, label=method)
         if len(per_seed) > 1:
             ax.fill_between(grid[every] / 60, vals[:, every].min(0), vals[:, every].max(0),
                             color=COLOURS.get(method), alpha=0.15)
-    ax.set(xlabel=f"robot minutes (10 Hz + {RESET_S:.0f} s reset per episode)", ylim=(0, 102))
+    ax.set(xlabel=f"robot minutes (10 Hz + {RESET_S:.0f} s reset per episode)")
 
 
 def training_rows(task: str, recipe: Recipe) -> list[str]:
@@ -175,23 +176,28 @@ def training_rows(task: str, recipe: Recipe) -> list[str]:
             continue
         share = [100 * np.mean([r["success"] for r in rows]) for rows in per_seed]
         last = [100 * rows[-1]["success_rate"] for rows in per_seed]
+        length = [rows[-1]["mean_length"] for rows in per_seed]
         minutes = [robot_seconds(rows, CONTROL_HZ, RESET_S)[-1] / 60 for rows in per_seed]
         rows.append(f"| {task} | {method} | {np.mean([len(r) for r in per_seed]):.0f} | {mean_std(share)} | "
-                    f"{mean_std(last)} | {np.mean(minutes):.0f} ± {np.std(minutes):.0f} |")
+                    f"{mean_std(last)} | {np.mean(length):.0f} ± {np.std(length):.0f} | "
+                    f"{np.mean(minutes):.0f} ± {np.std(minutes):.0f} |")
     return rows
 
 
 def plot(out: Path) -> None:
-    fig, axes = plt.subplots(2, len(RECIPES), figsize=(5 * len(RECIPES), 8), sharey=True)
+    fig, axes = plt.subplots(3, len(RECIPES), figsize=(5 * len(RECIPES), 11.5), sharey="row")
     for col, (task, recipe) in enumerate(RECIPES.items()):
         plot_evals(axes[0, col], recipe)
         plot_training(axes[1, col], recipe)
+        plot_training(axes[2, col], recipe, "mean_length", 1.0)
+        axes[1, col].set_ylim(0, 102)
         axes[0, col].set_title(task)
         for ax in axes[:, col]:
             ax.grid(alpha=0.3)
         axes[0, col].legend(fontsize=7, loc="lower right")
     axes[0, 0].set_ylabel("evaluation success % (20 trials)")
     axes[1, 0].set_ylabel("training episodes: running success %\n(latest 20, exploration included)")
+    axes[2, 0].set_ylabel("training episodes: running length\n(env steps, latest 20)")
     fig.suptitle("Each task's best recipe in `real`: mean over the seeds that reached 15 000 steps, band min–max, "
                  "dashed: stopped seeds", fontsize=10)
     fig.tight_layout()
@@ -210,8 +216,8 @@ def main() -> None:
     for task, recipe in RECIPES.items():
         print("\n".join(task_rows(task, recipe)))
     print("\n| task | method | training episodes (mean over seeds) | of them successes | running success of the last 20 "
-          f"| robot minutes for {BUDGET} steps ({CONTROL_HZ:.0f} Hz + {RESET_S:.0f} s per reset) |")
-    print("|---|---|---|---|---|---|")
+          f"| length of the last 20 (env steps) | robot minutes for {BUDGET} steps ({CONTROL_HZ:.0f} Hz + {RESET_S:.0f} s per reset) |")
+    print("|---|---|---|---|---|---|---|")
     for task, recipe in RECIPES.items():
         print("\n".join(training_rows(task, recipe)))
     if args.out:
