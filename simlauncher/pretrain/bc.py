@@ -146,12 +146,14 @@ def _checkpoint(model: VisuomotorBC, opt, step: int) -> tuple[dict, dict]:
     return {**module_arrays("model.", model), **optimizer_arrays("opt.", opt)}, {"step": step, "task": model.task.name}
 
 
-def _restore(path: Path, model: VisuomotorBC, opt) -> int:
+def _restore(path: Path, model: VisuomotorBC, opt=None) -> int:
+    """Load a training checkpoint into ``model`` (and ``opt``, when resuming); returns its step."""
     from simlauncher.rl.arrays import load_module_arrays, load_optimizer_arrays
 
     arrays, meta = load_arrays(path, expect_kind=CKPT_KIND)
     load_module_arrays("model.", model, {k: v for k, v in arrays.items() if k.startswith("model.")})
-    load_optimizer_arrays("opt.", opt, {k: v for k, v in arrays.items() if k.startswith("opt.")})
+    if opt is not None:
+        load_optimizer_arrays("opt.", opt, {k: v for k, v in arrays.items() if k.startswith("opt.")})
     return int(meta["step"])
 
 
@@ -225,8 +227,7 @@ def _checkpoint_model(run_dir: Path, cfg: BCConfig, step: int) -> VisuomotorBC:
         have = saved_checkpoint_steps(run_dir)
         raise FileNotFoundError(f"{ckpt}: no checkpoint at step {step}; the run has steps {have or 'none'}")
     model = VisuomotorBC(get_task(cfg.task), cfg)
-    opt = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
-    _restore(ckpt, model, opt)
+    _restore(ckpt, model)   # weights only: an export needs no optimiser state
     return model
 
 
