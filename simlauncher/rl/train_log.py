@@ -38,6 +38,24 @@ def read_csv(path: Path) -> list[dict]:
         return [{k: _cell(k, v) for k, v in r.items()} for r in csv.DictReader(f)]
 
 
+def read_actor_episodes(path: Path) -> list[dict]:
+    """The training episodes of an actor node's ``episodes.csv`` (actor_node/core.py) in this module's columns
+    (``env_step``, ``success``, ``length``, running ``success_rate`` / ``mean_length`` over the latest 20,
+    ``bc_frac``), so tables and curves read a run over ROS as they read ``simlauncher train``'s."""
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    need = {"episode", "env_steps", "success", "length", "success_rate_20", "length_20", "bc_actions", "rl_actions"}
+    if rows and not need <= set(rows[0]):
+        raise ValueError(f"{path}: not an actor episodes.csv (missing columns {sorted(need - set(rows[0]))})")
+    out = []
+    for r in rows:
+        bc, rl = int(r["bc_actions"]), int(r["rl_actions"])
+        out.append({"episode": int(r["episode"]), "env_step": int(r["env_steps"]), "success": int(r["success"]),
+                    "length": int(r["length"]), "success_rate": float(r["success_rate_20"]),
+                    "mean_length": float(r["length_20"]), "bc_frac": bc / max(bc + rl, 1)})
+    return out
+
+
 def eval_success(path: Path) -> dict[int, float]:
     """Evaluation success in % by env step, from an ``evals.csv`` (``EVAL_COLUMNS``, written by the training loop)."""
     return {int(r["env_step"]): 100 * float(r["success_rate"]) for r in read_csv(path)}

@@ -1,7 +1,11 @@
-"""Reading evaluation CSVs back, alone and pooled over seeds (the issue #9 probe tables and plots)."""
+"""Reading evaluation CSVs back, alone and pooled over seeds (the issue #9 probe tables and plots), and an actor
+node's episodes as training rows."""
+from pathlib import Path
+
+import numpy as np
 import pytest
 
-from simlauncher.rl.train_log import (EVAL_COLUMNS, eval_success, eval_success_over_seeds, first_full_success,
+from simlauncher.rl.train_log import (COLUMNS, EVAL_COLUMNS, eval_success, eval_success_over_seeds, first_full_success,
                                      write_csv_atomic)
 
 
@@ -35,3 +39,36 @@ def test_pooling_runs_without_a_common_step_is_an_error_that_names_them(tmp_path
 def test_first_full_success_is_the_earliest_step_at_100_percent_or_none():
     assert first_full_success({2000: 100.0, 0: 95.0, 1000: 100.0}) == 1000
     assert first_full_success({0: 95.0, 1000: 99.9}) is None
+
+
+def test_actor_node_episodes_read_as_training_rows(tmp_path):
+    """The CSV the actor node writes (its own writer, not a copy of its format) reads back in the training columns."""
+    from actor_node.config import ActorConfig
+    from actor_node.core import ActorCore
+    from actor_node.observation import Observation
+    from simlauncher.rl.train_log import read_actor_episodes
+    from simlauncher.task_spec import get_task
+
+    class Policy:
+        version = -1
+
+        def load_weights(self, arrays, meta):
+            self.version = meta["version"]
+
+        def act(self, obs, mode):
+            return np.zeros(4, np.float32), "bc"
+
+    img = np.zeros((8, 8, 3), np.uint8)
+    obs = lambda k, ok=False: Observation(1000 + k, {"front": img, "side": img}, np.zeros(4, np.float32), ok, k)  # noqa: E731
+    core = ActorCore(ActorConfig(bc_policy="unused", run_dir=str(tmp_path), record=False,
+                                  max_episode_steps=3), get_task("pick_place"), Policy())
+    core.offer_weights({}, {"version": 0})
+    for ok in (True, False):   # a success at step 3, then a time-out at step 3
+        core.start_episode(obs(0))
+        for k in range(1, 4):
+            core.on_observation(obs(k, ok and k == 3))
+    rows = read_actor_episodes(tmp_path / "episodes.csv")
+    assert [r["env_step"] for r in rows] == [3, 6] and [r["success"] for r in rows] == [1, 0]
+    assert rows[-1]["success_rate"] == 0.5 and rows[-1]["mean_length"] == 3.0 and rows[0]["bc_frac"] == 1.0
+    with pytest.raises(ValueError, match="not an actor episodes.csv"):
+        read_actor_episodes(Path(write_csv_atomic(tmp_path / "train.csv", COLUMNS, [{"episode": 0}])))
