@@ -2,6 +2,11 @@
 recipe run in process (``simlauncher train``, the seeds of ``best_recipes.py``'s SimLauncher row), issue #9.
 
     .venv/bin/python docs/results/probes/ros_recipe.py TASK ACTOR_EPISODES_CSV [--eval EVAL_JSON] [--out PNG]
+        [--save DEST_DIR --stack STACK_YAML --started-at COMMIT]
+
+``--save`` copies what the run left (the actor's episodes.csv and actor_summary.json, the learner's
+learner_stats.csv and its checkpoint's learner.json, the evaluation JSON) into DEST_DIR with a run.json: the
+stack, the commit the run was started from, the machine and the wall time.
 
 The two cannot match episode for episode (the sim node draws its own scenes, and updates interleave with steps
 by wall clock, not by the loop's order), so the comparison is of the statistics: the training episodes (how many,
@@ -12,6 +17,7 @@ steps, in-process seeds thin, the ROS run thick.
 """
 import argparse
 import json
+import shutil
 import sys
 from pathlib import Path
 
@@ -39,7 +45,12 @@ def main() -> None:
     ap.add_argument("episodes", type=Path, help="the ROS run's actor episodes.csv")
     ap.add_argument("--eval", type=Path, help="eval-learner's JSON for the ROS run's final checkpoint")
     ap.add_argument("--out", type=Path, help="PNG of the running success and length against env steps")
+    ap.add_argument("--save", type=Path, help="copy the run's CSVs and JSONs here, with a run.json (needs --eval)")
+    ap.add_argument("--stack", help="with --save: the stack YAML the run was started with")
+    ap.add_argument("--started-at", help="with --save: the commit the run was started from")
     args = ap.parse_args()
+    if args.save and not (args.eval and args.stack and args.started_at):
+        ap.error("--save needs --eval, --stack and --started-at")
     ros = read_actor_episodes(args.episodes)
     inproc = MethodCurves.read(RECIPES[args.task].runs["SimLauncher"])
     print("| run | env steps | training episodes | of them successes | running success of the last 20 | "
@@ -52,6 +63,24 @@ def main() -> None:
     print(row("over ROS, seed 0", ros, evaluation))
     if args.out:
         plot(args.task, ros, inproc.episodes, args.out)
+    if args.save:
+        save(args, ev)
+
+
+def save(args, ev: dict) -> None:
+    from simlauncher.experiments.runner import machine_info
+
+    actor, learner = args.episodes.parent, Path(ev["learner"])
+    args.save.mkdir(parents=True, exist_ok=True)
+    for src in (args.episodes, actor / "actor_summary.json", learner / "learner_stats.csv",
+                learner / "checkpoint" / "learner.json", args.eval):
+        shutil.copy(src, args.save / src.name)
+    stats = (learner / "learner_stats.csv").read_text().strip().splitlines()
+    wall = float(stats[-1].split(",")[0])   # the learner's clock, from its start to its last stats row
+    run = {"task": args.task, "stack": args.stack, "started_at": args.started_at, "machine": machine_info(),
+           "learner_wall_s": wall, "env_steps": ev["env_steps"], "files": sorted(p.name for p in args.save.iterdir())}
+    (args.save / "run.json").write_text(json.dumps(run, indent=2) + "\n")
+    print(f"saved {args.save}")
 
 
 def plot(task: str, ros: list[dict], inproc: list[list[dict]], out: Path) -> None:
