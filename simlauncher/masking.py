@@ -16,3 +16,10 @@ def apply_mask(image: np.ndarray, mask: np.ndarray) -> np.ndarray:
     if mask.dtype != np.uint8 or mask.shape != image.shape[:2]:
         raise ValueError(f"mask must be uint8{list(image.shape[:2])}, got {mask.dtype}{list(mask.shape)}")
     return np.where(mask[..., None] > 0, image, np.uint8(0))
+
+
+def masked_images(obs: dict) -> dict[str, np.ndarray]:
+    """An env observation's camera images, each masked with its mask when the observation carries one
+    (``obs["masks"]``, the sim's ground truth); cameras without a mask pass unchanged."""
+    masks = obs.get("masks") or {}
+    return {c: apply_mask(img, masks[c]) if c in masks else img for c, img in obs["images"].items()}

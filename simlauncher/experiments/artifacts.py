@@ -20,7 +20,7 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
-from simlauncher.masking import apply_mask
+from simlauncher.masking import masked_images
 from simlauncher.task_spec import get_task
 
 
@@ -44,11 +44,6 @@ class RolloutConfig:
     """Episode k resets with seed ``seed * 1_000_003 + k`` (distinct from demo and evaluation seeds)."""
 
 
-def _masked(obs: dict) -> dict:
-    masks = obs.get("masks") or {}
-    return {c: apply_mask(img, masks[c]) if c in masks else img for c, img in obs["images"].items()}
-
-
 def _rollout(env, actor, task: str, seed: int):
     from simlauncher.pretrain.episodes import EpisodeRecorder
 
@@ -56,12 +51,12 @@ def _rollout(env, actor, task: str, seed: int):
     base = getattr(env, "unwrapped", env)  # get_state lives on the sim env, not on gymnasium wrappers
     rec = EpisodeRecorder(task, {"source": "bc_rollout", "seed": int(seed)})
     rec.start(base, obs)
-    frames = [_masked(obs)]
+    frames = [masked_images(obs)]
     while True:
         action = np.asarray(actor.act({"images": frames[-1], "proprio": obs["proprio"]}), np.float32)
         obs, reward, term, trunc, info = env.step(action)
         rec.step(base, obs, action, reward, term, trunc, info)
-        frames.append(_masked(obs))
+        frames.append(masked_images(obs))
         if term or trunc:
             return rec.finish(), frames
 

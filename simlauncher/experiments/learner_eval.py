@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from simlauncher.masking import apply_mask
+from simlauncher.masking import masked_images
 from simlauncher.rl.evaluation import EVAL_SEED, run_trials
 from simlauncher.task_spec import get_task
 
@@ -68,9 +68,7 @@ def evaluate_learner(cfg: LearnerEvalConfig, out: str | Path | None = None, prog
     task = state["config"]["task"]
 
     def act(obs: dict):
-        masks = obs.get("masks") or {}
-        images = {c: apply_mask(img, masks[c]) if c in masks else img for c, img in obs["images"].items()}
-        return policy.act(Observation(0, images, obs["proprio"], False, 0), "eval")[0]
+        return policy.act(Observation(0, masked_images(obs), obs["proprio"], False, 0), "eval")[0]
 
     env = resolve_factory(cfg.env_factory)(task, profile=cfg.profile, image_size=cfg.image_size, render=True,
                                            seed=EVAL_SEED)

@@ -18,7 +18,7 @@ from typing import Callable
 import numpy as np
 import torch
 
-from simlauncher.masking import apply_mask
+from simlauncher.masking import masked_images
 from simlauncher.nn.encoder import EncoderConfig, ImageEncoder
 from simlauncher.nn.features import FeatureExtractor
 from simlauncher.rl.agent import Agent
@@ -162,9 +162,7 @@ def _default_env_factory(cfg: TrainConfig):
 
 def obs_to_state(obs: dict, ext: FeatureExtractor) -> np.ndarray:
     """Mask each camera image with its mask (when the obs carries masks) and encode: the policy input."""
-    masks = obs.get("masks") or {}
-    images = {c: apply_mask(img, masks[c]) if c in masks else img for c, img in obs["images"].items()}
-    return ext.obs_to_state({"images": images, "proprio": obs["proprio"]})
+    return ext.obs_to_state({"images": masked_images(obs), "proprio": obs["proprio"]})
 
 
 class _Run:
