@@ -1,0 +1,49 @@
+#!/bin/bash
+# Twenty-seventh round (issue 9): dex_grasp's whole launch recipe on the rebuilt inputs. The twenty-third round
+# rebuilt only the sixteenth round's chosen candidate (BC seed 0 at 3000 steps) and launched from it without running
+# the selection again; its recipe then got 76.7 ± 4.7 % at 15 000 (twenty-sixth round) against 98.3 ± 2.4 % on the
+# lost inputs. Here the selection runs as the recipe says: all eight candidates (BC seeds 0..3 at 1500 and 3000
+# steps) rebuilt on the rebuilt D_sim, 10 selection rollouts each in `real`, the most successful one's D_real, then
+# the seventeenth round's residual recipe from it. Every stage resumes where its tool does.
+#   docs/results/probes/dex_round27.sh [stage ...]   stages:
+#     bcs       BC seeds 1..3 (dex_inputs.sh bc_1 bc_2 bc_3; seed 0 is the twenty-third round's rebuild), two at once
+#     select    export the 1500-step candidates, the selection rollouts and the chosen one's D_real, in $S
+#     evalbc    every candidate alone on the 20 evaluation scenes in `real` (analysis only: the selection does not
+#               see these scenes), JSONs in $N
+#     sl_S      the residual recipe from the chosen candidate, seed S (runs/probe27/sl_dex_res005_sel27[_sS]),
+#               in the background; wait for its log's DONE line
+#     alr_LR_S  the same with the residual actor's learning rate LR instead of 3e-5 (runs/probe27/
+#               sl_dex_res005_alrLR_sS): the 3e-5 default keeps a free BC-initialised actor from drifting off the
+#               BC (docs/rl.md "Cold start"); the residual is bounded to ±0.05 around the BC action anyway
+set -euo pipefail
+cd "$(dirname "$0")/../../.."   # the repository root
+export MUJOCO_GL=egl OMP_NUM_THREADS=1
+P=".venv/bin/python -m simlauncher.cli"; D=runs/exp/dex_grasp; C=$D/cands; S=runs/exp/dex_grasp_sel27
+N=runs/logs/dex_round27; mkdir -p $C $S $N
+cands=(); for s in 0 1 2 3; do cands+=($C/s${s}_1500.rec $D/bc_sim_s$s/bc_policy.rec); done
+chosen() {   # the chosen candidate's index, from the selection log
+  sed -n 's/^chosen: candidate \([0-9]*\).*/\1/p' $S/selection.log
+}
+recipe() {   # NAME SEED [--agent ...]: the residual recipe from the chosen candidate, 15 000 steps, in the background
+  local name=$1 seed=$2 i; shift 2; i=$(chosen)
+  OUT=runs/probe27 TASK=dex_grasp SIM=$D/dsim SEED=$seed STEPS=15000 BC=${cands[$i]} REAL="$S/sel_$i/*" \
+    nohup docs/results/probes/warm_probe_run.sh $name --agent actor_update_after=1000 \
+    --agent actor_residual_scale=0.05 "$@" --eval-every 1000 > /dev/null 2>&1 &
+}
+for stage in "$@"; do case $stage in
+  bcs) docs/results/probes/dex_inputs.sh bc_1 bc_3 & docs/results/probes/dex_inputs.sh bc_2; wait ;;
+  select)
+    for s in 0 1 2 3; do
+      [ -s $C/s${s}_1500.rec ] || .venv/bin/python docs/results/table2/export_ckpt.py $D/bc_sim_s$s 1500 $C/s${s}_1500.rec
+    done
+    TASK=dex_grasp IMAGE_SIZE=64 MAX_ATTEMPTS=64 docs/results/probes/launch_selection.sh $S "${cands[@]}" | tee $S/selection.log ;;
+  evalbc)
+    for i in "${!cands[@]}"; do
+      [ -s $N/bc_cand${i}_eval.json ] || $P pretrain eval --policy ${cands[$i]} --task dex_grasp --profile real \
+        --episodes 20 --image-size 64 --out $N/bc_cand${i}_eval.json
+    done ;;
+  sl_*)  s=${stage#sl_}; recipe sl_dex_res005_sel27$([ "$s" = 0 ] || echo _s$s) $s ;;
+  alr_*) lr=${stage#alr_}; s=${lr#*_}; lr=${lr%_*}; recipe sl_dex_res005_alr${lr}_s$s $s --agent actor_lr=$lr ;;
+  *) echo "unknown stage $stage (bcs, select, evalbc, sl_S, alr_LR_S)" >&2; exit 2 ;;
+esac; done
+echo ROUND27_DONE "$@"
