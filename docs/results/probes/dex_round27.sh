@@ -15,6 +15,9 @@
 #     alr_LR_S  the same with the residual actor's learning rate LR instead of 3e-5 (runs/probe27/
 #               sl_dex_res005_alrLR_sS): the 3e-5 default keeps a free BC-initialised actor from drifting off the
 #               BC (docs/rl.md "Cold start"); the residual is bounded to ±0.05 around the BC action anyway
+#     ibrl_S    IBRL (margin 0.02, the table's IBRL recipe) on the same rebuilt encoder and human-BC head as the
+#               twenty-third round's seed 2 (runs/probe27/ibrl_dex_margin002_rebuilt_sS), in the background: with
+#               seeds 0-1 here, all three IBRL seeds run on the inputs SimLauncher's rebuilt seeds ran on
 set -euo pipefail
 cd "$(dirname "$0")/../../.."   # the repository root
 export MUJOCO_GL=egl OMP_NUM_THREADS=1
@@ -44,6 +47,10 @@ for stage in "$@"; do case $stage in
     done ;;
   sl_*)  s=${stage#sl_}; recipe sl_dex_res005_sel27$([ "$s" = 0 ] || echo _s$s) $s ;;
   alr_*) lr=${stage#alr_}; s=${lr#*_}; lr=${lr%_*}; recipe sl_dex_res005_alr${lr}_s$s $s --agent actor_lr=$lr ;;
-  *) echo "unknown stage $stage (bcs, select, evalbc, sl_S, alr_LR_S)" >&2; exit 2 ;;
+  ibrl_*) s=${stage#ibrl_}
+    OUT=runs/probe27 TASK=dex_grasp SIM=$D/dsim SEED=$s STEPS=15000 METHOD=ibrl BC=runs/exp/dex_grasp_sel/bc_human.rec \
+      REAL="$D/human0/*" nohup docs/results/probes/warm_probe_run.sh ibrl_dex_margin002_rebuilt_s$s \
+      --agent proposal_margin=0.02 --eval-every 1000 > /dev/null 2>&1 & ;;
+  *) echo "unknown stage $stage (bcs, select, evalbc, sl_S, alr_LR_S, ibrl_S)" >&2; exit 2 ;;
 esac; done
 echo ROUND27_DONE "$@"
