@@ -15,6 +15,9 @@
 #     alr_LR_S  the same with the residual actor's learning rate LR instead of 3e-5 (runs/probe27/
 #               sl_dex_res005_alrLR_sS): the 3e-5 default keeps a free BC-initialised actor from drifting off the
 #               BC (docs/rl.md "Cold start"); the residual is bounded to ±0.05 around the BC action anyway
+#     frozen_S  SimLauncher with the frozen distilled actor instead of the residual (the sixteenth round's
+#               sl_dex_nomargin: 90.5 ± 2.5 % averaged on the lost inputs, seventeenth round), seed S
+#               (runs/probe27/sl_dex_frozen_rebuilt_sS), in the background
 #     ibrl_S    IBRL (margin 0.02, the table's IBRL recipe) on the same rebuilt encoder and human-BC head as the
 #               twenty-third round's seed 2 (runs/probe27/ibrl_dex_margin002_rebuilt_sS), in the background: with
 #               seeds 0-1 here, all three IBRL seeds run on the inputs SimLauncher's rebuilt seeds ran on
@@ -27,12 +30,12 @@ cands=(); for s in 0 1 2 3; do cands+=($C/s${s}_1500.rec $D/bc_sim_s$s/bc_policy
 chosen() {   # the chosen candidate's index, from the selection log
   sed -n 's/^chosen: candidate \([0-9]*\).*/\1/p' $S/selection.log
 }
-recipe() {   # NAME SEED [--agent ...]: the residual recipe from the chosen candidate, 15 000 steps, in the background
+launch() {   # NAME SEED [--agent ...]: SimLauncher from the chosen candidate, 15 000 steps, in the background
   local name=$1 seed=$2 i; shift 2; i=$(chosen)
   OUT=runs/probe27 TASK=dex_grasp SIM=$D/dsim SEED=$seed STEPS=15000 BC=${cands[$i]} REAL="$S/sel_$i/*" \
-    nohup docs/results/probes/warm_probe_run.sh $name --agent actor_update_after=1000 \
-    --agent actor_residual_scale=0.05 "$@" --eval-every 1000 > /dev/null 2>&1 &
+    nohup docs/results/probes/warm_probe_run.sh $name "$@" --eval-every 1000 > /dev/null 2>&1 &
 }
+RESIDUAL="--agent actor_update_after=1000 --agent actor_residual_scale=0.05"   # the seventeenth round's recipe
 for stage in "$@"; do case $stage in
   bcs) docs/results/probes/dex_inputs.sh bc_1 bc_3 & docs/results/probes/dex_inputs.sh bc_2; wait ;;
   select)
@@ -45,12 +48,13 @@ for stage in "$@"; do case $stage in
       [ -s $N/bc_cand${i}_eval.json ] || $P pretrain eval --policy ${cands[$i]} --task dex_grasp --profile real \
         --episodes 20 --image-size 64 --out $N/bc_cand${i}_eval.json
     done ;;
-  sl_*)  s=${stage#sl_}; recipe sl_dex_res005_sel27$([ "$s" = 0 ] || echo _s$s) $s ;;
-  alr_*) lr=${stage#alr_}; s=${lr#*_}; lr=${lr%_*}; recipe sl_dex_res005_alr${lr}_s$s $s --agent actor_lr=$lr ;;
+  sl_*)  s=${stage#sl_}; launch sl_dex_res005_sel27$([ "$s" = 0 ] || echo _s$s) $s $RESIDUAL ;;
+  alr_*) lr=${stage#alr_}; s=${lr#*_}; lr=${lr%_*}; launch sl_dex_res005_alr${lr}_s$s $s $RESIDUAL --agent actor_lr=$lr ;;
+  frozen_*) s=${stage#frozen_}; launch sl_dex_frozen_rebuilt_s$s $s ;;
   ibrl_*) s=${stage#ibrl_}
     OUT=runs/probe27 TASK=dex_grasp SIM=$D/dsim SEED=$s STEPS=15000 METHOD=ibrl BC=runs/exp/dex_grasp_sel/bc_human.rec \
       REAL="$D/human0/*" nohup docs/results/probes/warm_probe_run.sh ibrl_dex_margin002_rebuilt_s$s \
       --agent proposal_margin=0.02 --eval-every 1000 > /dev/null 2>&1 & ;;
-  *) echo "unknown stage $stage (bcs, select, evalbc, sl_S, alr_LR_S, ibrl_S)" >&2; exit 2 ;;
+  *) echo "unknown stage $stage (bcs, select, evalbc, sl_S, alr_LR_S, frozen_S, ibrl_S)" >&2; exit 2 ;;
 esac; done
 echo ROUND27_DONE "$@"
