@@ -67,6 +67,15 @@ RECIPES = {
          "RLPD": tuple(f"probes/dex_selection/rlpd_dex{s}.evals.csv" for s in ("", "_s1", "_s2"))},
         "IBRL seed 2 and RLPD seeds 1-2 ran on rebuilt inputs: the same pair counts and human-BC head (14/20), the "
         "launch BC 15/20 alone instead of 16/20 (twenty-third round)"),
+    # The same recipe and baselines on the inputs this machine rebuilt (the row above's launch BC and D_real are gone).
+    "dex_grasp, rebuilt inputs": Recipe(
+        "actor_residual_scale=0.05 actor_update_after=1000", "twenty-sixth and twenty-seventh rounds", 75.0,
+        {"SimLauncher": tuple(f"ros_recipe/dex_grasp/inprocess_rebuilt{s}.evals.csv" for s in ("", "_s1", "_s2")),
+         "IBRL": (*(f"probes/dex_selection/round27_ibrl_rebuilt_s{s}.evals.csv" for s in (0, 1)),
+                  "probes/dex_selection/ibrl_dex_margin002_s2.evals.csv"),
+         "RLPD": tuple(f"probes/dex_selection/rlpd_dex_s{s}.evals.csv" for s in (1, 2))},
+        "the launch selection rerun on them picks the same candidate and D_real (twenty-seventh round); RLPD has the "
+        "two seeds that ran on the rebuilt encoder"),
 }
 
 
