@@ -63,6 +63,9 @@ RECIPES = {
         "actor_residual_scale=0.05 actor_update_after=1000", "seventeenth round (IBRL, RLPD: sixteenth and twenty-third)",
         80.0,
         {"SimLauncher": tuple(f"{_DEX}/sl_dex_res005{s}.evals.csv" for s in ("", "_s1", "_s2")),
+         "SimLauncher with the frozen distilled actor": (
+             "probes/dex_selection/sl_dex_nomargin.evals.csv",
+             *(f"{_DEX}/sl_dex_nomargin{s}.evals.csv" for s in ("_s1", "_s2"))),
          "IBRL": tuple(f"probes/dex_selection/ibrl_dex_margin002{s}.evals.csv" for s in ("", "_s1", "_s2")),
          "RLPD": tuple(f"probes/dex_selection/rlpd_dex{s}.evals.csv" for s in ("", "_s1", "_s2"))},
         "IBRL seed 2 and RLPD seeds 1-2 ran on rebuilt inputs: the same pair counts and human-BC head (14/20), the "
@@ -71,6 +74,8 @@ RECIPES = {
     "dex_grasp, rebuilt inputs": Recipe(
         "actor_residual_scale=0.05 actor_update_after=1000", "twenty-sixth and twenty-seventh rounds", 75.0,
         {"SimLauncher": tuple(f"ros_recipe/dex_grasp/inprocess_rebuilt{s}.evals.csv" for s in ("", "_s1", "_s2")),
+         "SimLauncher with the frozen distilled actor": tuple(
+             f"probes/dex_selection/round27_sl_frozen_rebuilt_s{s}.evals.csv" for s in range(3)),
          "IBRL": (*(f"probes/dex_selection/round27_ibrl_rebuilt_s{s}.evals.csv" for s in (0, 1)),
                   "probes/dex_selection/ibrl_dex_margin002_s2.evals.csv"),
          "RLPD": tuple(f"probes/dex_selection/rlpd_dex_s{s}.evals.csv" for s in (1, 2))},
