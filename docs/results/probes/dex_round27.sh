@@ -30,10 +30,14 @@ cands=(); for s in 0 1 2 3; do cands+=($C/s${s}_1500.rec $D/bc_sim_s$s/bc_policy
 chosen() {   # the chosen candidate's index, from the selection log
   sed -n 's/^chosen: candidate \([0-9]*\).*/\1/p' $S/selection.log
 }
-launch() {   # NAME SEED [--agent ...]: SimLauncher from the chosen candidate, 15 000 steps, in the background
-  local name=$1 seed=$2 i; shift 2; i=$(chosen)
-  OUT=runs/probe27 TASK=dex_grasp SIM=$D/dsim SEED=$seed STEPS=15000 BC=${cands[$i]} REAL="$S/sel_$i/*" \
+run() {   # NAME SEED BC REAL [--agent ...]: a 15 000-step probe run (warm_probe_run.sh; METHOD from the caller), in the background
+  local name=$1 seed=$2 bc=$3 real=$4; shift 4
+  OUT=runs/probe27 TASK=dex_grasp SIM=$D/dsim SEED=$seed STEPS=15000 BC=$bc REAL="$real" \
     nohup docs/results/probes/warm_probe_run.sh $name "$@" --eval-every 1000 > /dev/null 2>&1 &
+}
+launch() {   # NAME SEED [--agent ...]: SimLauncher from the chosen candidate and its D_real
+  local name=$1 seed=$2 i; shift 2; i=$(chosen)
+  run $name $seed ${cands[$i]} "$S/sel_$i/*" "$@"
 }
 RESIDUAL="--agent actor_update_after=1000 --agent actor_residual_scale=0.05"   # the seventeenth round's recipe
 for stage in "$@"; do case $stage in
@@ -51,10 +55,8 @@ for stage in "$@"; do case $stage in
   sl_*)  s=${stage#sl_}; launch sl_dex_res005_sel27$([ "$s" = 0 ] || echo _s$s) $s $RESIDUAL ;;
   alr_*) lr=${stage#alr_}; s=${lr#*_}; lr=${lr%_*}; launch sl_dex_res005_alr${lr}_s$s $s $RESIDUAL --agent actor_lr=$lr ;;
   frozen_*) s=${stage#frozen_}; launch sl_dex_frozen_rebuilt_s$s $s ;;
-  ibrl_*) s=${stage#ibrl_}
-    OUT=runs/probe27 TASK=dex_grasp SIM=$D/dsim SEED=$s STEPS=15000 METHOD=ibrl BC=runs/exp/dex_grasp_sel/bc_human.rec \
-      REAL="$D/human0/*" nohup docs/results/probes/warm_probe_run.sh ibrl_dex_margin002_rebuilt_s$s \
-      --agent proposal_margin=0.02 --eval-every 1000 > /dev/null 2>&1 & ;;
+  ibrl_*) s=${stage#ibrl_}; METHOD=ibrl run ibrl_dex_margin002_rebuilt_s$s $s runs/exp/dex_grasp_sel/bc_human.rec \
+    "$D/human0/*" --agent proposal_margin=0.02 ;;
   *) echo "unknown stage $stage (bcs, select, evalbc, sl_S, alr_LR_S, frozen_S, ibrl_S)" >&2; exit 2 ;;
 esac; done
 echo ROUND27_DONE "$@"
