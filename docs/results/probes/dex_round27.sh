@@ -21,6 +21,10 @@
 #     ibrl_S    IBRL (margin 0.02, the table's IBRL recipe) on the same rebuilt encoder and human-BC head as the
 #               twenty-third round's seed 2 (runs/probe27/ibrl_dex_margin002_rebuilt_sS), in the background: with
 #               seeds 0-1 here, all three IBRL seeds run on the inputs SimLauncher's rebuilt seeds ran on
+#     gamma_G_S (twenty-eighth round) the residual recipe with discount G instead of 0.97 (runs/probe27/
+#               sl_dex_res005_gG_sS), in the background: most of its agents' failures are a lift that starts before
+#               the grip holds, and with a sparse reward a step saved is worth 1/γ − 1 of the value (3 % at 0.97,
+#               1 % at 0.99), so a longer horizon should weigh a risky early lift against the grasp it can lose
 set -euo pipefail
 cd "$(dirname "$0")/../../.."   # the repository root
 export MUJOCO_GL=egl OMP_NUM_THREADS=1
@@ -55,8 +59,9 @@ for stage in "$@"; do case $stage in
   sl_*)  s=${stage#sl_}; launch sl_dex_res005_sel27$([ "$s" = 0 ] || echo _s$s) $s $RESIDUAL ;;
   alr_*) lr=${stage#alr_}; s=${lr#*_}; lr=${lr%_*}; launch sl_dex_res005_alr${lr}_s$s $s $RESIDUAL --agent actor_lr=$lr ;;
   frozen_*) s=${stage#frozen_}; launch sl_dex_frozen_rebuilt_s$s $s ;;
+  gamma_*) g=${stage#gamma_}; s=${g#*_}; g=${g%_*}; launch sl_dex_res005_g${g}_s$s $s $RESIDUAL --agent gamma=$g ;;
   ibrl_*) s=${stage#ibrl_}; METHOD=ibrl run ibrl_dex_margin002_rebuilt_s$s $s runs/exp/dex_grasp_sel/bc_human.rec \
     "$D/human0/*" --agent proposal_margin=0.02 ;;
-  *) echo "unknown stage $stage (bcs, select, evalbc, sl_S, alr_LR_S, frozen_S, ibrl_S)" >&2; exit 2 ;;
+  *) echo "unknown stage $stage (bcs, select, evalbc, sl_S, alr_LR_S, frozen_S, ibrl_S, gamma_G_S)" >&2; exit 2 ;;
 esac; done
 echo ROUND27_DONE "$@"
