@@ -16,6 +16,11 @@
 #   docs/results/probes/insert_round20.sh seed N    sl_slot_margin002_sN and ibrl_slot_margin002_sN (two runs)
 #   docs/results/probes/insert_round20.sh ibrl N    ibrl_slot_margin002_sN alone (IBRL's seeds 1-2)
 #   docs/results/probes/insert_round20.sh rlpd N    rlpd_slot_sN alone (RLPD's seeds 1-2)
+#   docs/results/probes/insert_round20.sh gamma G [N [sl|ibrl]]  (twenty-eighth round) sl_slot_res005_gcql05
+#                                                  and ibrl_slot_margin002 (or the one named) with discount G
+#                                                  instead of 0.97 (suffix _gG):
+#                                                  with a sparse reward and ~100-step episodes the start of an
+#                                                  episode sees Q ≈ 0.97^100 ≈ 0.05, where the edge scenes are lost
 #   docs/results/probes/insert_round20.sh step0 [N] the warm start alone and its step-0 evaluation (one env step,
 #                                                  runs/probe20_diag/sl_step0[_gcql05][_sN]), without and with the
 #                                                  gripper CQL penalty, for gripper_agreement.py
@@ -25,9 +30,16 @@ export MUJOCO_GL=egl OMP_NUM_THREADS=1
 D=runs/exp/pick_insert; S=runs/exp/pick_insert_sel19; BC=$D/bc_slotlat128_s0/bc_policy.rec
 export OUT=runs/probe20 TASK=pick_insert IMAGE_SIZE=128 SIM=$D/dslot_lat1_128 STEPS=15000
 run() { docs/results/probes/warm_probe_run.sh "$@" --agent gripper_epsilon=0.1 --eval-every 1000; }
-case ${1:?stage: launch, rl, gcql, resgcql, seed, ibrl, rlpd or step0} in
+case ${1:?stage: launch, rl, gcql, resgcql, seed, ibrl, rlpd, gamma or step0} in
   launch) HUMAN=$D/human0_funnel128 TAG=slot NO_RL=1 docs/results/probes/launch_round.sh $S \
             $BC $D/bc_slotlat128_s1/bc_policy.rec ;;
+  gamma) g=${2:?discount}; n=${3:-0}; sfx=_g$g$([ "$n" = 0 ] || echo _s$n)
+    grep -q '^chosen: candidate 0' $S/selection.log || { echo "the selection did not choose candidate 0; see $S/selection.log" >&2; exit 1; }
+    [ "${4:-sl}" != sl ] || SEED=$n BC=$BC REAL="$S/sel_0/*" run sl_slot_res005_gcql05$sfx \
+      --agent actor_update_after=1000 --agent actor_residual_scale=0.05 --agent gripper_cql_weight=0.5 --agent gamma=$g &
+    [ "${4:-ibrl}" != ibrl ] || SEED=$n METHOD=ibrl BC=$S/bc_human.rec REAL="$D/human0_funnel128/*" \
+      run ibrl_slot_margin002$sfx --agent proposal_margin=0.02 --agent gamma=$g &
+    wait ;;
   rl|gcql|resgcql|seed|ibrl|rlpd|step0) n=${2:-0}; sfx=$([ "$n" = 0 ] || echo _s$n); export SEED=$n
     # the launch BC must be the one the selection chose (candidate 0); a rerun that chose otherwise stops here
     grep -q '^chosen: candidate 0' $S/selection.log || { echo "the selection did not choose candidate 0; see $S/selection.log" >&2; exit 1; }
@@ -48,6 +60,6 @@ case ${1:?stage: launch, rl, gcql, resgcql, seed, ibrl, rlpd or step0} in
       seed) sl sl_slot_margin002$sfx --agent proposal_margin=0.02 & ibrl ibrl_slot_margin002$sfx --agent proposal_margin=0.02 & ;;
     esac
     wait ;;
-  *) echo "unknown stage $1 (launch, rl, gcql, resgcql, seed, ibrl, rlpd or step0)" >&2; exit 2 ;;
+  *) echo "unknown stage $1 (launch, rl, gcql, resgcql, seed, ibrl, rlpd, gamma or step0)" >&2; exit 2 ;;
 esac
 echo ROUND20_DONE "$@"
