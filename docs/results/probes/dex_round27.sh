@@ -25,6 +25,8 @@
 #               sl_dex_res005_gG_sS), in the background: most of its agents' failures are a lift that starts before
 #               the grip holds, and with a sparse reward a step saved is worth 1/γ − 1 of the value (3 % at 0.97,
 #               1 % at 0.99), so a longer horizon should weigh a risky early lift against the grasp it can lose
+#     ibrlgamma_G_S  (twenty-eighth round) IBRL as in ibrl_S with discount G (runs/probe27/
+#               ibrl_dex_margin002_rebuilt_gG_sS): a discount that helps SimLauncher is given to the baseline too
 set -euo pipefail
 cd "$(dirname "$0")/../../.."   # the repository root
 export MUJOCO_GL=egl OMP_NUM_THREADS=1
@@ -62,6 +64,8 @@ for stage in "$@"; do case $stage in
   gamma_*) g=${stage#gamma_}; s=${g#*_}; g=${g%_*}; launch sl_dex_res005_g${g}_s$s $s $RESIDUAL --agent gamma=$g ;;
   ibrl_*) s=${stage#ibrl_}; METHOD=ibrl run ibrl_dex_margin002_rebuilt_s$s $s runs/exp/dex_grasp_sel/bc_human.rec \
     "$D/human0/*" --agent proposal_margin=0.02 ;;
-  *) echo "unknown stage $stage (bcs, select, evalbc, sl_S, alr_LR_S, frozen_S, ibrl_S, gamma_G_S)" >&2; exit 2 ;;
+  ibrlgamma_*) g=${stage#ibrlgamma_}; s=${g#*_}; g=${g%_*}; METHOD=ibrl run ibrl_dex_margin002_rebuilt_g${g}_s$s $s \
+    runs/exp/dex_grasp_sel/bc_human.rec "$D/human0/*" --agent proposal_margin=0.02 --agent gamma=$g ;;
+  *) echo "unknown stage $stage (bcs, select, evalbc, sl_S, alr_LR_S, frozen_S, ibrl_S, gamma_G_S, ibrlgamma_G_S)" >&2; exit 2 ;;
 esac; done
 echo ROUND27_DONE "$@"
