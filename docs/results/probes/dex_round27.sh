@@ -45,6 +45,10 @@ launch() {   # NAME SEED [--agent ...]: SimLauncher from the chosen candidate an
   local name=$1 seed=$2 i; shift 2; i=$(chosen)
   run $name $seed ${cands[$i]} "$S/sel_$i/*" "$@"
 }
+ibrl() {   # NAME SEED [--agent ...]: IBRL (margin 0.02) on the rebuilt encoder's human-BC head and the 20 human demos
+  local name=$1 seed=$2; shift 2
+  METHOD=ibrl run $name $seed runs/exp/dex_grasp_sel/bc_human.rec "$D/human0/*" --agent proposal_margin=0.02 "$@"
+}
 RESIDUAL="--agent actor_update_after=1000 --agent actor_residual_scale=0.05"   # the seventeenth round's recipe
 for stage in "$@"; do case $stage in
   bcs) docs/results/probes/dex_inputs.sh bc_1 bc_3 & docs/results/probes/dex_inputs.sh bc_2; wait ;;
@@ -62,10 +66,8 @@ for stage in "$@"; do case $stage in
   alr_*) lr=${stage#alr_}; s=${lr#*_}; lr=${lr%_*}; launch sl_dex_res005_alr${lr}_s$s $s $RESIDUAL --agent actor_lr=$lr ;;
   frozen_*) s=${stage#frozen_}; launch sl_dex_frozen_rebuilt_s$s $s ;;
   gamma_*) g=${stage#gamma_}; s=${g#*_}; g=${g%_*}; launch sl_dex_res005_g${g}_s$s $s $RESIDUAL --agent gamma=$g ;;
-  ibrl_*) s=${stage#ibrl_}; METHOD=ibrl run ibrl_dex_margin002_rebuilt_s$s $s runs/exp/dex_grasp_sel/bc_human.rec \
-    "$D/human0/*" --agent proposal_margin=0.02 ;;
-  ibrlgamma_*) g=${stage#ibrlgamma_}; s=${g#*_}; g=${g%_*}; METHOD=ibrl run ibrl_dex_margin002_rebuilt_g${g}_s$s $s \
-    runs/exp/dex_grasp_sel/bc_human.rec "$D/human0/*" --agent proposal_margin=0.02 --agent gamma=$g ;;
+  ibrl_*) s=${stage#ibrl_}; ibrl ibrl_dex_margin002_rebuilt_s$s $s ;;
+  ibrlgamma_*) g=${stage#ibrlgamma_}; s=${g#*_}; g=${g%_*}; ibrl ibrl_dex_margin002_rebuilt_g${g}_s$s $s --agent gamma=$g ;;
   *) echo "unknown stage $stage (bcs, select, evalbc, sl_S, alr_LR_S, frozen_S, ibrl_S, gamma_G_S, ibrlgamma_G_S)" >&2; exit 2 ;;
 esac; done
 echo ROUND27_DONE "$@"

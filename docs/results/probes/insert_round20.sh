@@ -30,21 +30,20 @@ export MUJOCO_GL=egl OMP_NUM_THREADS=1
 D=runs/exp/pick_insert; S=runs/exp/pick_insert_sel19; BC=$D/bc_slotlat128_s0/bc_policy.rec
 export OUT=runs/probe20 TASK=pick_insert IMAGE_SIZE=128 SIM=$D/dslot_lat1_128 STEPS=15000
 run() { docs/results/probes/warm_probe_run.sh "$@" --agent gripper_epsilon=0.1 --eval-every 1000; }
+sl() { BC=$BC REAL="$S/sel_0/*" run "$@"; }
+ibrl() { METHOD=ibrl BC=$S/bc_human.rec REAL="$D/human0_funnel128/*" run "$@"; }
+check_launch() {   # the launch BC must be the one the selection chose (candidate 0); a rerun that chose otherwise stops here
+  grep -q '^chosen: candidate 0' $S/selection.log || { echo "the selection did not choose candidate 0; see $S/selection.log" >&2; exit 1; }
+}
 case ${1:?stage: launch, rl, gcql, resgcql, seed, ibrl, rlpd, gamma or step0} in
   launch) HUMAN=$D/human0_funnel128 TAG=slot NO_RL=1 docs/results/probes/launch_round.sh $S \
             $BC $D/bc_slotlat128_s1/bc_policy.rec ;;
-  gamma) g=${2:?discount}; n=${3:-0}; sfx=_g$g$([ "$n" = 0 ] || echo _s$n)
-    grep -q '^chosen: candidate 0' $S/selection.log || { echo "the selection did not choose candidate 0; see $S/selection.log" >&2; exit 1; }
-    [ "${4:-sl}" != sl ] || SEED=$n BC=$BC REAL="$S/sel_0/*" run sl_slot_res005_gcql05$sfx \
-      --agent actor_update_after=1000 --agent actor_residual_scale=0.05 --agent gripper_cql_weight=0.5 --agent gamma=$g &
-    [ "${4:-ibrl}" != ibrl ] || SEED=$n METHOD=ibrl BC=$S/bc_human.rec REAL="$D/human0_funnel128/*" \
-      run ibrl_slot_margin002$sfx --agent proposal_margin=0.02 --agent gamma=$g &
+  gamma) g=${2:?discount}; n=${3:-0}; sfx=_g$g$([ "$n" = 0 ] || echo _s$n); export SEED=$n; check_launch
+    [ "${4:-sl}" != sl ] || sl sl_slot_res005_gcql05$sfx --agent actor_update_after=1000 \
+      --agent actor_residual_scale=0.05 --agent gripper_cql_weight=0.5 --agent gamma=$g &
+    [ "${4:-ibrl}" != ibrl ] || ibrl ibrl_slot_margin002$sfx --agent proposal_margin=0.02 --agent gamma=$g &
     wait ;;
-  rl|gcql|resgcql|seed|ibrl|rlpd|step0) n=${2:-0}; sfx=$([ "$n" = 0 ] || echo _s$n); export SEED=$n
-    # the launch BC must be the one the selection chose (candidate 0); a rerun that chose otherwise stops here
-    grep -q '^chosen: candidate 0' $S/selection.log || { echo "the selection did not choose candidate 0; see $S/selection.log" >&2; exit 1; }
-    sl() { BC=$BC REAL="$S/sel_0/*" run "$@"; }
-    ibrl() { METHOD=ibrl BC=$S/bc_human.rec REAL="$D/human0_funnel128/*" run "$@"; }
+  rl|gcql|resgcql|seed|ibrl|rlpd|step0) n=${2:-0}; sfx=$([ "$n" = 0 ] || echo _s$n); export SEED=$n; check_launch
     case $1 in
       rl) sl sl_slot_margin002$sfx --agent proposal_margin=0.02 &
         sl sl_slot_res005$sfx --agent actor_update_after=1000 --agent actor_residual_scale=0.05 &
