@@ -27,6 +27,9 @@
 #               1 % at 0.99), so a longer horizon should weigh a risky early lift against the grasp it can lose
 #     ibrlgamma_G_S  (twenty-eighth round) IBRL as in ibrl_S with discount G (runs/probe27/
 #               ibrl_dex_margin002_rebuilt_gG_sS): a discount that helps SimLauncher is given to the baseline too
+#     frozengamma_G_S  (twenty-ninth round) the frozen distilled actor as in frozen_S with discount G (runs/probe27/
+#               sl_dex_frozen_rebuilt_gG_sS): the frozen actor was the better SimLauncher variant at γ 0.97 on these
+#               inputs' fixed scenes, the residual on the unseen ones; both get the discount
 set -euo pipefail
 cd "$(dirname "$0")/../../.."   # the repository root
 export MUJOCO_GL=egl OMP_NUM_THREADS=1
@@ -65,9 +68,10 @@ for stage in "$@"; do case $stage in
   sl_*)  s=${stage#sl_}; launch sl_dex_res005_sel27$([ "$s" = 0 ] || echo _s$s) $s $RESIDUAL ;;
   alr_*) lr=${stage#alr_}; s=${lr#*_}; lr=${lr%_*}; launch sl_dex_res005_alr${lr}_s$s $s $RESIDUAL --agent actor_lr=$lr ;;
   frozen_*) s=${stage#frozen_}; launch sl_dex_frozen_rebuilt_s$s $s ;;
+  frozengamma_*) g=${stage#frozengamma_}; s=${g#*_}; g=${g%_*}; launch sl_dex_frozen_rebuilt_g${g}_s$s $s --agent gamma=$g ;;
   gamma_*) g=${stage#gamma_}; s=${g#*_}; g=${g%_*}; launch sl_dex_res005_g${g}_s$s $s $RESIDUAL --agent gamma=$g ;;
   ibrl_*) s=${stage#ibrl_}; ibrl ibrl_dex_margin002_rebuilt_s$s $s ;;
   ibrlgamma_*) g=${stage#ibrlgamma_}; s=${g#*_}; g=${g%_*}; ibrl ibrl_dex_margin002_rebuilt_g${g}_s$s $s --agent gamma=$g ;;
-  *) echo "unknown stage $stage (bcs, select, evalbc, sl_S, alr_LR_S, frozen_S, ibrl_S, gamma_G_S, ibrlgamma_G_S)" >&2; exit 2 ;;
+  *) echo "unknown stage $stage (bcs, select, evalbc, sl_S, alr_LR_S, frozen_S, ibrl_S, gamma_G_S, ibrlgamma_G_S, frozengamma_G_S)" >&2; exit 2 ;;
 esac; done
 echo ROUND27_DONE "$@"
