@@ -72,16 +72,19 @@ RECIPES = {
         "launch BC 15/20 alone instead of 16/20 (twenty-third round)"),
     # The same recipe and baselines on the inputs this machine rebuilt (the row above's launch BC and D_real are gone).
     "dex_grasp, rebuilt inputs": Recipe(
-        "actor_residual_scale=0.05 actor_update_after=1000", "twenty-sixth to twenty-eighth rounds", 75.0,
+        "actor_residual_scale=0.05 actor_update_after=1000", "twenty-sixth to twenty-ninth rounds", 75.0,
         {"SimLauncher": tuple(f"ros_recipe/dex_grasp/inprocess_rebuilt{s}.evals.csv" for s in ("", "_s1", "_s2")),
          "SimLauncher with the frozen distilled actor": tuple(
              f"probes/dex_selection/round27_sl_frozen_rebuilt_s{s}.evals.csv" for s in range(3)),
          "SimLauncher with γ 0.99 (twenty-eighth round)": tuple(
              f"probes/dex_selection/round28_sl_res005_g0.99_s{s}.evals.csv" for s in range(3)),
+         "SimLauncher with the frozen actor and γ 0.99 (twenty-ninth round)": tuple(
+             f"probes/dex_selection/round29_sl_frozen_rebuilt_g0.99_s{s}.evals.csv" for s in range(3)),
          "IBRL": (*(f"probes/dex_selection/round27_ibrl_rebuilt_s{s}.evals.csv" for s in (0, 1)),
                   "probes/dex_selection/ibrl_dex_margin002_s2.evals.csv"),
-         "IBRL with γ 0.99 (twenty-eighth round)": tuple(
-             f"probes/dex_selection/round28_ibrl_rebuilt_g0.99_s{s}.evals.csv" for s in range(2)),
+         "IBRL with γ 0.99 (twenty-eighth and twenty-ninth rounds)": (
+             *(f"probes/dex_selection/round28_ibrl_rebuilt_g0.99_s{s}.evals.csv" for s in (0, 1)),
+             "probes/dex_selection/round29_ibrl_rebuilt_g0.99_s2.evals.csv"),
          "RLPD": tuple(f"probes/dex_selection/rlpd_dex_s{s}.evals.csv" for s in (1, 2))},
         "the launch selection rerun on them picks the same candidate and D_real (twenty-seventh round); RLPD has the "
         "two seeds that ran on the rebuilt encoder"),
@@ -144,9 +147,13 @@ def task_rows(task: str, recipe: Recipe) -> list[str]:
 
 
 # One colour per method in every panel (the variants after the three methods get their own).
-COLOURS = {"SimLauncher": "C0", "IBRL": "C1", "RLPD": "C2", "SimLauncher without the gripper penalty": "C9",
-           "RLPD on the shipped BC's encoder (fifth round)": "C3", "SimLauncher with the frozen distilled actor": "C4",
-           "SimLauncher with γ 0.99 (twenty-eighth round)": "C6", "IBRL with γ 0.99 (twenty-eighth round)": "C8"}
+COLOURS = {"SimLauncher": "C0", "IBRL": "C1", "RLPD": "C2",
+           "SimLauncher without the gripper penalty": "C9",
+           "RLPD on the shipped BC's encoder (fifth round)": "C3",
+           "SimLauncher with the frozen distilled actor": "C4",
+           "SimLauncher with γ 0.99 (twenty-eighth round)": "C6",
+           "SimLauncher with the frozen actor and γ 0.99 (twenty-ninth round)": "C5",
+           "IBRL with γ 0.99 (twenty-eighth and twenty-ninth rounds)": "C8"}
 RESET_S, CONTROL_HZ = 10.0, 10.0   # robot clock: 10 Hz control plus an assumed 10 s reset per episode (suite default)
 
 
