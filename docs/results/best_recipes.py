@@ -220,7 +220,9 @@ def plot(out: Path) -> None:
         axes[0, col].set_title(task)
         for ax in axes[:, col]:
             ax.grid(alpha=0.3)
-        axes[0, col].legend(fontsize=7, loc="lower right")
+        # Below the column, not over its curves: the rebuilt dex_grasp panel has seven of them.
+        handles, labels = axes[0, col].get_legend_handles_labels()
+        axes[2, col].legend(handles, labels, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16))
     axes[0, 0].set_ylabel("evaluation success % (20 trials)")
     axes[1, 0].set_ylabel("training episodes: running success %\n(latest 20, exploration included)")
     axes[2, 0].set_ylabel("training episodes: running length\n(env steps, latest 20)")
@@ -228,7 +230,7 @@ def plot(out: Path) -> None:
                  "dashed: stopped seeds", fontsize=10)
     fig.tight_layout()
     out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=120)
+    fig.savefig(out, dpi=120, bbox_inches="tight")
     print(f"wrote {out}")
 
 
