@@ -52,6 +52,9 @@ ibrl() {   # NAME SEED [--agent ...]: IBRL (margin 0.02) on the rebuilt encoder'
   local name=$1 seed=$2; shift 2
   METHOD=ibrl run $name $seed runs/exp/dex_grasp_sel/bc_human.rec "$D/human0/*" --agent proposal_margin=0.02 "$@"
 }
+value_seed() {   # V_S (a stage's suffix, e.g. 0.99_2) -> v=V s=S
+  v=${1%_*}; s=${1#*_}
+}
 RESIDUAL="--agent actor_update_after=1000 --agent actor_residual_scale=0.05"   # the seventeenth round's recipe
 for stage in "$@"; do case $stage in
   bcs) docs/results/probes/dex_inputs.sh bc_1 bc_3 & docs/results/probes/dex_inputs.sh bc_2; wait ;;
@@ -66,12 +69,12 @@ for stage in "$@"; do case $stage in
         --episodes 20 --image-size 64 --out $N/bc_cand${i}_eval.json
     done ;;
   sl_*)  s=${stage#sl_}; launch sl_dex_res005_sel27$([ "$s" = 0 ] || echo _s$s) $s $RESIDUAL ;;
-  alr_*) lr=${stage#alr_}; s=${lr#*_}; lr=${lr%_*}; launch sl_dex_res005_alr${lr}_s$s $s $RESIDUAL --agent actor_lr=$lr ;;
+  alr_*) value_seed ${stage#alr_}; launch sl_dex_res005_alr${v}_s$s $s $RESIDUAL --agent actor_lr=$v ;;
   frozen_*) s=${stage#frozen_}; launch sl_dex_frozen_rebuilt_s$s $s ;;
-  frozengamma_*) g=${stage#frozengamma_}; s=${g#*_}; g=${g%_*}; launch sl_dex_frozen_rebuilt_g${g}_s$s $s --agent gamma=$g ;;
-  gamma_*) g=${stage#gamma_}; s=${g#*_}; g=${g%_*}; launch sl_dex_res005_g${g}_s$s $s $RESIDUAL --agent gamma=$g ;;
+  frozengamma_*) value_seed ${stage#frozengamma_}; launch sl_dex_frozen_rebuilt_g${v}_s$s $s --agent gamma=$v ;;
+  gamma_*) value_seed ${stage#gamma_}; launch sl_dex_res005_g${v}_s$s $s $RESIDUAL --agent gamma=$v ;;
   ibrl_*) s=${stage#ibrl_}; ibrl ibrl_dex_margin002_rebuilt_s$s $s ;;
-  ibrlgamma_*) g=${stage#ibrlgamma_}; s=${g#*_}; g=${g%_*}; ibrl ibrl_dex_margin002_rebuilt_g${g}_s$s $s --agent gamma=$g ;;
+  ibrlgamma_*) value_seed ${stage#ibrlgamma_}; ibrl ibrl_dex_margin002_rebuilt_g${v}_s$s $s --agent gamma=$v ;;
   *) echo "unknown stage $stage (bcs, select, evalbc, sl_S, alr_LR_S, frozen_S, ibrl_S, gamma_G_S, ibrlgamma_G_S, frozengamma_G_S)" >&2; exit 2 ;;
 esac; done
 echo ROUND27_DONE "$@"
