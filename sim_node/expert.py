@@ -47,6 +47,16 @@ function of the observable state alone — what a BC policy, which cannot see th
 'funnel_slot': 'funnel', and the lift / carry / lower phases after the grasp replaced by the same kind of rule
 over the goal (``ScriptedExpert._slot_funnel``): the sixth round's BC lowered the toast while still 1.2 cm
 off, because the phased expert lowers on a tolerance-or-timeout switch it cannot see."""
+RELABEL_TASKS = {"pick_insert": ("funnel_slot",)}
+"""What ``ScriptedExpert.label`` can relabel: the task's approaches that give one command per observable state in
+every phase ('funnel' still lifts and carries on timeouts; 'funnel_slot''s carry rule is pick_insert's)."""
+
+
+def check_relabel(task: str, approach: str) -> None:
+    """Raise ``ValueError`` unless ``ScriptedExpert.label`` can relabel ``task`` with ``approach``."""
+    if approach not in RELABEL_TASKS.get(task, ()):
+        raise ValueError(f"the scripted expert relabels {RELABEL_TASKS} (task: approaches Markov in every phase), "
+                         f"not {task!r} with approach {approach!r}")
 
 
 class ScriptedExpert:
@@ -65,6 +75,22 @@ class ScriptedExpert:
     def reset(self) -> None:
         self.phase, self.count, self.pause = 0, 0, 0
         self.offset = np.zeros(3)
+
+    def label(self, env) -> np.ndarray:
+        """The expert's command at a state someone else drove the robot into (DAgger relabelling).
+
+        ``act`` advances its phase on its own commands; under another driver the phase is first re-read from
+        the scene: an object held (``logic.grasped``) before the expert closed, or still held after its release,
+        means carry; an object no longer held while carrying (dropped, or the close missed) means approach
+        again, gripper open. Only an
+        approach that is Markov in every phase relabels (``RELABEL_TASKS``)."""
+        check_relabel(self.task, self.approach)
+        held = env.logic.grasped(env.scene_state())
+        if held and (self.phase < 2 or self.phase >= 7):  # closed before the expert would, or never let go
+            self.phase, self.count = 3, 0
+        elif not held and (3 <= self.phase <= 5 or (self.phase == 2 and self.count >= 4)):
+            self.phase, self.count = 0, 0  # where ``act`` would start carrying, but nothing is held
+        return self.act(env)
 
     # --- helpers -----------------------------------------------------------------------------
     def _move(self, env, target, gain=0.6) -> np.ndarray:

@@ -62,6 +62,9 @@ class BCConfig:
     """Steps between log points."""
     max_demos: int = 0
     """Use only the first N bags (sorted by path); 0 = all."""
+    init_from: str = ""
+    """Start from this BC run's weights (its run dir: latest checkpoint; or one checkpoint file) with a fresh
+    optimiser, and train ``steps`` more (DAgger: fine-tune the student on the aggregated data). Empty: random init."""
 
 
 @dataclass
@@ -157,6 +160,17 @@ def _restore(path: Path, model: VisuomotorBC, opt=None) -> int:
     return int(meta["step"])
 
 
+def _init_checkpoint(path: Path) -> Path:
+    """``init_from``'s checkpoint: the file itself, or a run dir's latest; a clear error when there is none."""
+    if path.is_file():
+        return path
+    steps = saved_checkpoint_steps(path) if path.is_dir() else []
+    if not steps:
+        raise FileNotFoundError(f"init_from {path}: no BC training checkpoint there; give a `pretrain bc` run dir "
+                                "or one of its checkpoints/ckpt_*.rec files")
+    return checkpoint_file(path, max(steps))
+
+
 def train_bc(cfg: BCConfig, sources, run_dir: str | Path, resume: bool = True, progress: bool = True) -> dict:
     """Train (or resume) BC on the bags in ``sources``; writes ``run_dir/bc_policy.rec`` and returns metrics."""
     from tqdm import tqdm
@@ -173,6 +187,8 @@ def train_bc(cfg: BCConfig, sources, run_dir: str | Path, resume: bool = True, p
     if ckpt is not None:
         step = _restore(ckpt, model, opt)
         run.truncate_log(step)
+    elif cfg.init_from:
+        _restore(_init_checkpoint(Path(cfg.init_from)), model)  # weights only; this run counts its own steps
     aug = Augmenter(cfg.augment, seed=cfg.seed + step)
     gen = torch.Generator().manual_seed(cfg.seed + step)
     n = data.images.shape[0]

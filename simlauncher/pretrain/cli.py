@@ -1,4 +1,4 @@
-"""``simlauncher pretrain state|collect|render|bc|eval`` — each stage resumable, with a progress bar.
+"""``simlauncher pretrain state|collect|dagger|render|bc|eval`` — each stage resumable, with a progress bar.
 
 Options are generated from each stage's config dataclass (flag = field name with dashes; help = the
 field's docstring), so the CLI and the code cannot drift apart. Nested PPO/SAC/augmentation fields are
@@ -17,6 +17,7 @@ from simlauncher.nn.augment import AugmentConfig
 from simlauncher.pretrain.bc import BCConfig
 from simlauncher.config_docs import add_dataclass_args, dataclass_from_args
 from simlauncher.pretrain.collect import CollectConfig, RenderConfig
+from simlauncher.pretrain.dagger import DaggerConfig
 from simlauncher.pretrain.evaluate import EvalConfig
 from simlauncher.pretrain.state_policy import PPOConfig
 from simlauncher.pretrain.state_sac import SACConfig, SACTrainConfig
@@ -55,6 +56,10 @@ def _parser(algo: str = DEFAULT_STATE_ALGO) -> argparse.ArgumentParser:
     c = sub.add_parser("collect", help="roll out the state policy or scripted expert; store state bags")
     c.add_argument("--out", required=True, help="directory of state bags (resumed: complete bags count)")
     _add_fields(c, CollectConfig)
+    d = sub.add_parser("dagger", help="the BC drives the twin, the scripted expert labels its states; store state bags "
+                                      "(render them, then `bc` on demos + these)")
+    d.add_argument("--out", required=True, help="directory of state bags (resumed: complete bags count)")
+    _add_fields(d, DaggerConfig)
     r = sub.add_parser("render", help="post-render state bags (set_state + render, camera jitter, masking) into image bags")
     r.add_argument("sources", nargs="+", help="state bags, folders of bags or globs (hybrid: <state run>/hybrid)")
     r.add_argument("--out", required=True, help="directory of rendered bags (resumed: existing bags are skipped)")
@@ -88,6 +93,10 @@ def _run(ns: argparse.Namespace) -> dict:
         from simlauncher.pretrain.collect import collect_demos
 
         return collect_demos(_build(CollectConfig, ns), ns.out)
+    if ns.stage == "dagger":
+        from simlauncher.pretrain.dagger import collect_dagger
+
+        return collect_dagger(_build(DaggerConfig, ns), ns.out)
     if ns.stage == "render":
         from simlauncher.pretrain.collect import render_demos
 

@@ -32,6 +32,8 @@ class RunDir:
         self.path.mkdir(parents=True, exist_ok=True)
         (self.path / "checkpoints").mkdir(exist_ok=True)
         cfg = dataclasses.asdict(config) if dataclasses.is_dataclass(config) else dict(config)
+        # A field added after a run started is no change while it keeps its default (old run dirs stay resumable).
+        self._defaults = json.loads(json.dumps(dataclasses.asdict(type(config)()))) if dataclasses.is_dataclass(config) else {}
         self._write_or_check_config({"stage": stage, "config": cfg}, resume)
 
     def _write_or_check_config(self, record: dict, resume: bool) -> None:
@@ -45,8 +47,9 @@ class RunDir:
 
     def _refuse_changed_config(self, path: Path, old: dict, new: dict) -> None:
         old_cfg, new_cfg = old.get("config", {}), new["config"]
+        added_at_default = {k for k in set(new_cfg) - set(old_cfg) if k in self._defaults and new_cfg[k] == self._defaults[k]}
         diff = sorted(k for k in set(old_cfg) | set(new_cfg)
-                      if old_cfg.get(k) != new_cfg.get(k) and k not in self.BUDGET_FIELDS)
+                      if old_cfg.get(k) != new_cfg.get(k) and k not in self.BUDGET_FIELDS | added_at_default)
         if not diff and old.get("stage") == new["stage"]:
             return  # only budget fields grew
         # a nested section on one side only (ppo vs sac) means another algorithm, not a changed option

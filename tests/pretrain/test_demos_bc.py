@@ -15,17 +15,7 @@ from simlauncher.pretrain.episodes import SimEpisode, run_episode
 from simlauncher.rl.bc_io import load_bc_export
 from simlauncher.task_spec import get_task
 
-TOY = dict(env_factory="toy_env:make")
-
-
-@pytest.fixture(scope="module")
-def demos(tmp_path_factory):
-    root = tmp_path_factory.mktemp("demos")
-    stats = collect_demos(CollectConfig(episodes=4, workers=1, expert_factory="toy_env:make_expert", **TOY), root / "states")
-    assert stats["saved"] == 4
-    r = render_demos(RenderConfig(image_size=32, jitter_pos_m=2, workers=2, **TOY), [root / "states"], root / "bags")
-    assert r["rendered"] == 4 and r["frames"] > 0
-    return root
+TOY = toy_env.CONFIG
 
 
 def test_demo_bags_round_trip_identical_arrays(demos):

@@ -83,6 +83,10 @@ class ToyReachEnv:
         return img, mask
 
 
+CONFIG = dict(env_factory="toy_env:make")
+"""Config kwargs that swap the MuJoCo twin for this env (``CollectConfig(**CONFIG)``, ...)."""
+
+
 def make(task, **kwargs):
     return ToyReachEnv(task, **kwargs)
 

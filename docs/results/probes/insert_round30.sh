@@ -1,0 +1,48 @@
+#!/bin/bash
+# Thirtieth round (issue 9): DAgger for pick_insert's sim-BC. The nineteenth round's latency-1 BC (seed 0, 90 % alone
+# in `real`) drives the latency-1 twin, the funnel_slot expert labels every state it reaches (`pretrain dagger`), and
+# the BC is trained again on the demos + those states. Every stage resumes.
+#   docs/results/probes/insert_round30.sh [stage ...]
+#     dag1                 100 student-driven, expert-labelled episodes (seed 100), rendered at 128² in the same profile
+#     ft1_S                fine-tune the student on demos + dag1 (1500 steps, BC seed S)
+#     agg1_S               the nineteenth round's recipe from scratch on demos + dag1 (3000 steps, BC seed S)
+#     eval_RUN_STEP        export that checkpoint; stage breakdown on the 20 evaluation scenes in `real` and the twin
+#     unseen_RUN_STEP      the same export on 60 unseen scenes in `real` (scene base 5000, as the twenty-ninth round)
+#     unseenbase           the launch BC itself on those 60 scenes (the twenty-ninth round's 43 of 60 through the agent)
+set -euo pipefail
+cd "$(dirname "$0")/../../.."   # the repository root
+export MUJOCO_GL=egl OMP_NUM_THREADS=1
+P=".venv/bin/python -m simlauncher.cli"; D=${D:-runs/exp/pick_insert}; OUTD=docs/results/probes/insert_dagger
+L=docs/results/probes/insert_slot/profiles/twin_latency1.yaml
+STUDENT=$D/bc_slotlat128_s0   # insert_round19.sh bclat_0
+BCARGS="--task pick_insert --batch-size 32 --checkpoint-every 250 --input-size 128 --augment-shift-pad 8"
+mkdir -p $OUTD
+export_of() {  # RUN STEP -> the export of that checkpoint (made once)
+  local E=$D/$1/bc_step$2.rec
+  [ -f $E ] || .venv/bin/python docs/results/table2/export_ckpt.py $D/$1 $2 $E >&2
+  echo $E; }
+for stage in "$@"; do case $stage in
+  dag1)
+    $P pretrain dagger --out $D/dagger1_states --policy $STUDENT/bc_policy.rec --task pick_insert --profile $L --episodes 100 --seed 100
+    $P pretrain render $D/dagger1_states --out $D/dagger1_128 --task pick_insert --profile $L --image-size 128 --workers 1 --seed 100 ;;
+  ft1_*)
+    s=${stage#ft1_}
+    $P pretrain bc $D/dslot_lat1_128 $D/dagger1_128 --run-dir $D/bc_dag1ft_s$s --init-from $STUDENT --steps 1500 --seed $s $BCARGS ;;
+  agg1_*)
+    s=${stage#agg1_}
+    $P pretrain bc $D/dslot_lat1_128 $D/dagger1_128 --run-dir $D/bc_dag1agg_s$s --steps 3000 --seed $s $BCARGS ;;
+  eval_*)
+    rest=${stage#eval_}; run=${rest%_*}; step=${rest##*_}; E=$(export_of $run $step)
+    for prof in real $L; do
+      tag=$([ $prof = real ] && echo real || echo lat1twin); F=$OUTD/phases_${run}_${step}_$tag.json
+      [ -f $F ] || .venv/bin/python docs/results/probes/insert_phases.py --policy $E --profile $prof --episodes 20 --image-size 128 --out $F
+    done ;;
+  unseen_*)
+    rest=${stage#unseen_}; run=${rest%_*}; step=${rest##*_}; E=$(export_of $run $step); F=$OUTD/unseen60_${run}_$step.json
+    [ -f $F ] || $P pretrain eval --policy $E --task pick_insert --profile real --episodes 60 --seed 5000 --image-size 128 --out $F ;;
+  unseenbase)
+    F=$OUTD/unseen60_bc_slotlat128_s0_3000.json
+    [ -f $F ] || $P pretrain eval --policy $STUDENT/bc_policy.rec --task pick_insert --profile real --episodes 60 --seed 5000 --image-size 128 --out $F ;;
+  *) echo "unknown stage $stage (dag1, ft1_S, agg1_S, eval_RUN_STEP, unseen_RUN_STEP, unseenbase)" >&2; exit 2 ;;
+esac; done
+echo ROUND30_DONE "$@"
