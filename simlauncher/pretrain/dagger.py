@@ -35,6 +35,11 @@ class DaggerConfig:
     """Episodes to store (every one, successful or not)."""
     expert_approach: str = "funnel_slot"
     """The labelling expert's approach (one Markov in every phase: sim_node.expert.RELABEL_TASKS)."""
+    relabel_gripper: bool = True
+    """Store the expert's gripper command too. False: the stored gripper command is the one the student executed,
+    and only the arm motion is relabelled — the expert's close trigger (within 6 mm of the grasp point) is
+    narrower than where a student's close already grasps (pick_insert: from ~1.7 cm), so its gripper labels
+    say "open" where closing works (thirtieth round: a BC fine-tuned on them never grasped)."""
     expert_mix: float = 0.0
     """Probability per step that the expert's own command is executed instead of the student's (DAgger's β;
     0: the student drives throughout)."""
@@ -75,21 +80,26 @@ def _labeller(cfg: DaggerConfig, env, rng):
 
 
 class StudentDriver:
-    """Labels first, then drives: ``label(obs)`` stores the expert's command, ``drive(obs)`` returns the student's
-    (or, with probability ``expert_mix``, that stored label)."""
+    """Per step, ``label(obs)`` (called first) computes the expert's command and the student's; ``drive(obs)``
+    returns the student's (or, with probability ``expert_mix``, the expert's)."""
 
-    def __init__(self, labeller, student, expert_mix: float, rng: np.random.Generator):
-        self.labeller, self.student, self.expert_mix, self.rng = labeller, student, expert_mix, rng
-        self.last_label: np.ndarray | None = None
+    def __init__(self, labeller, student, cfg: DaggerConfig, rng: np.random.Generator):
+        self.labeller, self.student, self.cfg, self.rng = labeller, student, cfg, rng
+        self.expert_action: np.ndarray | None = None
+        self.student_action: np.ndarray | None = None
 
     def label(self, obs: dict) -> np.ndarray:
-        self.last_label = np.asarray(self.labeller(obs), np.float32)
-        return self.last_label
+        self.expert_action = np.asarray(self.labeller(obs), np.float32)
+        self.student_action = np.asarray(self.student(obs), np.float32)
+        stored = self.expert_action.copy()
+        if not self.cfg.relabel_gripper:
+            stored[-1] = self.student_action[-1]  # the gripper is the action's last entry (TaskSpec layout)
+        return stored
 
     def drive(self, obs: dict) -> np.ndarray:
-        if self.expert_mix > 0 and self.rng.random() < self.expert_mix:
-            return self.last_label
-        return np.asarray(self.student(obs), np.float32)
+        if self.cfg.expert_mix > 0 and self.rng.random() < self.cfg.expert_mix:
+            return self.expert_action
+        return self.student_action
 
 
 def _dagger_worker(args) -> tuple[list[str], int, int]:
@@ -106,9 +116,10 @@ def _dagger_worker(args) -> tuple[list[str], int, int]:
     for k in indices:
         seed = cfg.seed * 1_000_003 + int(k)
         rng = np.random.default_rng([seed, 0xDA66])
-        driver = StudentDriver(_labeller(cfg, env, rng), student, cfg.expert_mix, rng)
+        driver = StudentDriver(_labeller(cfg, env, rng), student, cfg, rng)
         meta = {"source": "dagger", "profile": cfg.profile, "student": str(cfg.policy),
-                "expert_approach": cfg.expert_approach, "expert_mix": cfg.expert_mix}
+                "expert_approach": cfg.expert_approach, "expert_mix": cfg.expert_mix,
+                "relabel_gripper": cfg.relabel_gripper}
         ep = run_episode(env, cfg.task, driver.label, seed, meta, drive=driver.drive)
         path = Path(out_dir) / f"ep_{int(k):06d}"
         if path.exists():

@@ -58,6 +58,21 @@ def test_dagger_with_the_expert_always_driving_is_plain_collection(student, tmp_
         np.testing.assert_array_equal(a.actions, b.actions)
 
 
+def test_dagger_without_gripper_relabelling_keeps_the_students_gripper_commands(student, tmp_path):
+    from simlauncher.pretrain.evaluate import EvalConfig, eval_actor
+
+    collect_dagger(_dagger(student, relabel_gripper=False), tmp_path / "arm_only")
+    ep = SimEpisode.load(tmp_path / "arm_only" / "ep_000000", "pick_place")
+    assert ep.meta["relabel_gripper"] is False
+    act = eval_actor(EvalConfig(policy=str(student / "bc_policy.rec"), task="pick_place"))
+    env = toy_env.make("pick_place")
+    env.reset(seed=ep.meta["seed"])  # the student's camera jitter
+    for state, label in zip(ep.sim_states[:-1], ep.actions):
+        env.set_state(state)
+        np.testing.assert_array_equal(label[:3], toy_env.expert_action(env)[:3])  # the arm: the expert's
+        assert label[3] == act(env.render_observation())[3]  # the gripper: what the student commanded there
+
+
 def test_dagger_refuses_bad_settings():
     with pytest.raises(ValueError, match="expert_mix"):
         DaggerConfig(policy="p.rec", expert_mix=1.5, expert_factory="toy_env:make_expert")
