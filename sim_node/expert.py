@@ -21,6 +21,10 @@ DEX_CLOSED[[13, 14, 15]] = (1.75, 0.5, 0.3)
 FUNNEL_SLOPE = 2.0
 """Height above the grasp point per metre of xy error in the 'funnel' approach (2: a 45°-ish cone, steep
 enough that the open fingers clear the toast's 2.2 cm top while still 1 cm off)."""
+FUNNEL_CLOSE_M = 0.006
+"""'funnel' / 'funnel_slot': close once the TCP is this close to the grasp point (3-D distance). The expert gets
+there with its own controller; a DAgger labeller may widen it (``close_radius_m``) to where a student's close
+already grasps."""
 SLOT_FUNNEL_SLOPE = 3.0
 """'funnel_slot': height above the insertion point per metre of xy error between where the held toast would
 enter and the slot (the toast's bottom reaches the slot mouth 4.2 cm above the insertion point). Chosen on
@@ -63,12 +67,13 @@ class ScriptedExpert:
     """Call ``act(env)`` once per step after ``env.reset()``; ``reset()`` between episodes."""
 
     def __init__(self, task: str, human_like: bool = False, rng: np.random.Generator | None = None,
-                 approach: str = "phased"):
+                 approach: str = "phased", close_radius_m: float = FUNNEL_CLOSE_M):
         if task not in ("pick_place", "pick_insert", "dex_grasp"):
             raise ValueError(f"no scripted expert for task {task!r}")
         if approach not in APPROACHES:
             raise ValueError(f"approach must be one of {APPROACHES}, got {approach!r}")
         self.task, self.human_like, self.approach = task, human_like, approach
+        self.close_radius_m = close_radius_m
         self.rng = rng if rng is not None else np.random.default_rng(0)
         self.reset()
 
@@ -182,10 +187,10 @@ class ScriptedExpert:
 
     def _funnel(self, env, tcp, grasp) -> np.ndarray:
         """Markov approach ('funnel'): aim at FUNNEL_SLOPE × (xy error) above the grasp point, capped at 10 cm,
-        gripper open; within 6 mm of the grasp point go to the closing phase. Far away it rises to 10 cm, and it
+        gripper open; within ``close_radius_m`` (6 mm) of the grasp point go to the closing phase. Far away it rises to 10 cm, and it
         descends as it centres, never below the cone — no hidden phase, no timeout."""
         err_xy = float(np.linalg.norm(grasp[:2] - tcp[:2]))
-        if self._near(env, grasp, 0.006):
+        if self._near(env, grasp, self.close_radius_m):
             self.phase, self.count = 2, 0
             return self._gripper_action(np.zeros(3), GRIPPER_CLOSE)
         target = grasp + np.array([0.0, 0.0, min(0.1, FUNNEL_SLOPE * err_xy)])

@@ -40,6 +40,10 @@ class DaggerConfig:
     and only the arm motion is relabelled — the expert's close trigger (within 6 mm of the grasp point) is
     narrower than where a student's close already grasps (pick_insert: from ~1.7 cm), so its gripper labels
     say "open" where closing works (thirtieth round: a BC fine-tuned on them never grasped)."""
+    label_close_radius_m: float = 0.006
+    """The labelling expert closes within this distance of the grasp point (sim_node.expert.FUNNEL_CLOSE_M, 6 mm,
+    where its own controller gets; pick_insert's student starts its close ~1.7 cm off, and the reward pays a close
+    within 1.5 cm, sim_node.tasks.CLOSE_RADIUS)."""
     expert_mix: float = 0.0
     """Probability per step that the expert's own command is executed instead of the student's (DAgger's β;
     0: the student drives throughout)."""
@@ -75,7 +79,8 @@ def _labeller(cfg: DaggerConfig, env, rng):
         return resolve_factory(cfg.expert_factory)(env, cfg.task, rng, False)
     from sim_node.expert import ScriptedExpert
 
-    expert = ScriptedExpert(cfg.task, rng=rng, approach=cfg.expert_approach)  # fresh per episode
+    expert = ScriptedExpert(cfg.task, rng=rng, approach=cfg.expert_approach,
+                            close_radius_m=cfg.label_close_radius_m)  # fresh per episode
     return lambda obs: expert.label(env)
 
 
@@ -119,7 +124,7 @@ def _dagger_worker(args) -> tuple[list[str], int, int]:
         driver = StudentDriver(_labeller(cfg, env, rng), student, cfg, rng)
         meta = {"source": "dagger", "profile": cfg.profile, "student": str(cfg.policy),
                 "expert_approach": cfg.expert_approach, "expert_mix": cfg.expert_mix,
-                "relabel_gripper": cfg.relabel_gripper}
+                "relabel_gripper": cfg.relabel_gripper, "label_close_radius_m": cfg.label_close_radius_m}
         ep = run_episode(env, cfg.task, driver.label, seed, meta, drive=driver.drive)
         path = Path(out_dir) / f"ep_{int(k):06d}"
         if path.exists():

@@ -146,3 +146,25 @@ def test_label_after_a_drop_reapproaches_with_the_gripper_open():
     assert not env.logic.grasped(env.scene_state())
     assert expert.act(env)[3] == GRIPPER_STAY  # the phase machine alone would go on carrying nothing
     assert expert.label(env)[3] == GRIPPER_OPEN and expert.phase <= 2
+
+
+def test_a_wider_close_radius_labels_close_where_the_expert_would_still_descend():
+    from sim_node import mjcf
+    from sim_node.env import SimLauncherEnv
+    from sim_node.expert import ScriptedExpert
+    from simlauncher.task_spec import GRIPPER_CLOSE, GRIPPER_OPEN
+
+    env = SimLauncherEnv("pick_insert", render=False, seed=0)
+    env.reset(seed=3)
+    expert = ScriptedExpert("pick_insert", approach="funnel_slot")
+    for _ in range(100):  # the expert's approach, slowed to a fifth once within 3 cm so it cannot jump past 15 mm
+        s = env.scene_state()
+        d = float(np.linalg.norm(s.tcp - (s.obj_pos + np.array([0, 0, mjcf.TOAST_HALF[2] - 0.022]))))
+        if 0.006 < d < 0.015:
+            break
+        a = expert.act(env)
+        env.step(np.array([*(a[:3] * (0.2 if d < 0.03 else 1.0)), GRIPPER_OPEN], np.float32))
+    else:
+        raise AssertionError("the expert's descent never passed between 6 and 15 mm of the grasp point")
+    assert ScriptedExpert("pick_insert", approach="funnel_slot").label(env)[3] == GRIPPER_OPEN
+    assert ScriptedExpert("pick_insert", approach="funnel_slot", close_radius_m=0.015).label(env)[3] == GRIPPER_CLOSE
