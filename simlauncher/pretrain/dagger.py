@@ -44,6 +44,10 @@ class DaggerConfig:
     """The labelling expert closes within this distance of the grasp point (sim_node.expert.FUNNEL_CLOSE_M, 6 mm,
     where its own controller gets; pick_insert's student starts its close ~1.7 cm off, and the reward pays a close
     within 1.5 cm, sim_node.tasks.CLOSE_RADIUS)."""
+    end_at_release: bool = False
+    """End each episode at the first step the object is no longer held after a grasp (a release or a drop). In the
+    latency-1 twin most of pick_insert's student episodes release the toast onto the slot without inserting it and
+    then hover over it, and those states outnumbered its approach states (thirtieth round)."""
     expert_mix: float = 0.0
     """Probability per step that the expert's own command is executed instead of the student's (DAgger's β;
     0: the student drives throughout)."""
@@ -92,6 +96,7 @@ class StudentDriver:
         self.labeller, self.student, self.cfg, self.rng = labeller, student, cfg, rng
         self.expert_action: np.ndarray | None = None
         self.student_action: np.ndarray | None = None
+        self.was_held = False
 
     def label(self, obs: dict) -> np.ndarray:
         self.expert_action = np.asarray(self.labeller(obs), np.float32)
@@ -100,6 +105,14 @@ class StudentDriver:
         if not self.cfg.relabel_gripper:
             stored[-1] = self.student_action[-1]  # the gripper is the action's last entry (TaskSpec layout)
         return stored
+
+    def released(self, info: dict) -> bool:
+        """True at a step where the object, held the step before, is not (``info["grasped"]`` from true to false);
+        the episode stops at the first."""
+        held = bool(info.get("grasped", False))
+        let_go = self.was_held and not held
+        self.was_held = held
+        return let_go
 
     def drive(self, obs: dict) -> np.ndarray:
         if self.cfg.expert_mix > 0 and self.rng.random() < self.cfg.expert_mix:
@@ -124,8 +137,10 @@ def _dagger_worker(args) -> tuple[list[str], int, int]:
         driver = StudentDriver(_labeller(cfg, env, rng), student, cfg, rng)
         meta = {"source": "dagger", "profile": cfg.profile, "student": str(cfg.policy),
                 "expert_approach": cfg.expert_approach, "expert_mix": cfg.expert_mix,
-                "relabel_gripper": cfg.relabel_gripper, "label_close_radius_m": cfg.label_close_radius_m}
-        ep = run_episode(env, cfg.task, driver.label, seed, meta, drive=driver.drive)
+                "relabel_gripper": cfg.relabel_gripper, "label_close_radius_m": cfg.label_close_radius_m,
+                "end_at_release": cfg.end_at_release}
+        ep = run_episode(env, cfg.task, driver.label, seed, meta, drive=driver.drive,
+                         stop=driver.released if cfg.end_at_release else None)
         path = Path(out_dir) / f"ep_{int(k):06d}"
         if path.exists():
             shutil.rmtree(path)  # a half-written bag from an interrupted run

@@ -130,14 +130,16 @@ class EpisodeRecorder:
 def run_episode(env, task: str, act: Callable[[dict], np.ndarray], seed: int, meta: dict | None = None,
                 max_steps: int | None = None,
                 perturb: Callable[[np.ndarray], np.ndarray] | None = None,
-                drive: Callable[[dict], np.ndarray] | None = None) -> SimEpisode:
+                drive: Callable[[dict], np.ndarray] | None = None,
+                stop: Callable[[dict], bool] | None = None) -> SimEpisode:
     """Roll ``act(obs) -> action`` out for one episode from ``env.reset(seed=seed)``, recording states.
 
     With ``perturb``, the env executes ``perturb(action)`` while the stored action stays ``act``'s label
     (DART, Laskey et al. 2017: the demos visit the states a slightly wrong learner reaches, labelled with the
     expert's correction). With ``drive``, the env executes ``drive(obs)`` (after ``perturb``, if any) and
     ``act`` only labels (DAgger, Ross et al. 2011: the learner's own states, labelled by the expert); ``act``
-    is called first, so a labeller that reads the env sees the state the observation came from."""
+    is called first, so a labeller that reads the env sees the state the observation came from. ``stop(info)``
+    true after a step ends the recording there (neither terminated nor truncated)."""
     obs, _ = env.reset(seed=int(seed))
     rec = EpisodeRecorder(task, {**(meta or {}), "seed": int(seed)})
     rec.start(env, obs)
@@ -147,6 +149,6 @@ def run_episode(env, task: str, act: Callable[[dict], np.ndarray], seed: int, me
         executed = executed if perturb is None else np.asarray(perturb(executed), np.float32)
         obs, reward, terminated, truncated, info = env.step(executed)
         rec.step(env, obs, action, reward, terminated, truncated, info)
-        if terminated or truncated:
+        if terminated or truncated or (stop is not None and stop(info)):
             break
     return rec.finish()

@@ -168,3 +168,16 @@ def test_a_wider_close_radius_labels_close_where_the_expert_would_still_descend(
         raise AssertionError("the expert's descent never passed between 6 and 15 mm of the grasp point")
     assert ScriptedExpert("pick_insert", approach="funnel_slot").label(env)[3] == GRIPPER_OPEN
     assert ScriptedExpert("pick_insert", approach="funnel_slot", close_radius_m=0.015).label(env)[3] == GRIPPER_CLOSE
+
+
+def test_end_at_release_stops_at_the_first_let_go_after_a_grasp():
+    from simlauncher.pretrain.dagger import StudentDriver
+    from simlauncher.pretrain.episodes import run_episode
+
+    driver = StudentDriver(None, None, DaggerConfig(policy="p.rec", end_at_release=True), np.random.default_rng(0))
+    held = [False, True, True, False, True, False]
+    assert [driver.released({"grasped": h}) for h in held] == [False, False, False, True, False, True]
+    env = toy_env.make("pick_place")
+    steps = iter(range(100))
+    ep = run_episode(env, "pick_place", lambda obs: np.zeros(4, np.float32), seed=0, stop=lambda info: next(steps) == 2)
+    assert len(ep) == 3 and len(ep.sim_states) == 4 and not ep.truncated[-1]

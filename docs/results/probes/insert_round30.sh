@@ -7,6 +7,7 @@
 #     ft1_S                fine-tune the student on demos + dag1 (1500 steps, BC seed S)
 #     dag2, ft2_S          the same with the student's own gripper commands kept (--no-relabel-gripper)
 #     dag3, ft3_S          dag1 / ft1 with the labeller closing within 1.5 cm instead of 6 mm (--label-close-radius-m)
+#     dag4, ft4_S          dag3 / ft3 with each episode ended at the first let-go after a grasp (--end-at-release)
 #     agg1_S               the nineteenth round's recipe from scratch on demos + dag1 (3000 steps, BC seed S)
 #     eval_RUN_STEP        export that checkpoint; stage breakdown on the 20 evaluation scenes in `real` and the twin
 #     unseen_RUN_STEP      the same export on 60 unseen scenes in `real` (scene base 5000, as the twenty-ninth round)
@@ -33,7 +34,10 @@ for stage in "$@"; do case $stage in
   dag3)    # dag1 with the labelling expert closing within 1.5 cm of the grasp point (sim_node.tasks.CLOSE_RADIUS)
     $P pretrain dagger --out $D/dagger3_states --policy $STUDENT/bc_policy.rec --task pick_insert --profile $L --episodes 100 --seed 100 --label-close-radius-m 0.015
     $P pretrain render $D/dagger3_states --out $D/dagger3_128 --task pick_insert --profile $L --image-size 128 --workers 1 --seed 100 ;;
-  ft2_*|ft3_*)
+  dag4)    # dag3, each episode ended at the first let-go after a grasp (--end-at-release)
+    $P pretrain dagger --out $D/dagger4_states --policy $STUDENT/bc_policy.rec --task pick_insert --profile $L --episodes 100 --seed 100 --label-close-radius-m 0.015 --end-at-release
+    $P pretrain render $D/dagger4_states --out $D/dagger4_128 --task pick_insert --profile $L --image-size 128 --workers 1 --seed 100 ;;
+  ft2_*|ft3_*|ft4_*)
     k=${stage%%_*}; k=${k#ft}; s=${stage#ft*_}
     $P pretrain bc $D/dslot_lat1_128 $D/dagger${k}_128 --run-dir $D/bc_dag${k}ft_s$s --init-from $STUDENT --steps 1500 --seed $s $BCARGS ;;
   ft1_*)
@@ -54,6 +58,6 @@ for stage in "$@"; do case $stage in
   unseenbase)
     F=$OUTD/unseen60_bc_slotlat128_s0_3000.json
     [ -f $F ] || $P pretrain eval --policy $STUDENT/bc_policy.rec --task pick_insert --profile real --episodes 60 --seed 5000 --image-size 128 --out $F ;;
-  *) echo "unknown stage $stage (dag1, dag2, dag3, ft1_S, ft2_S, ft3_S, agg1_S, eval_RUN_STEP, unseen_RUN_STEP, unseenbase)" >&2; exit 2 ;;
+  *) echo "unknown stage $stage (dag1, dag2, dag3, dag4, ft1_S, ft2_S, ft3_S, ft4_S, agg1_S, eval_RUN_STEP, unseen_RUN_STEP, unseenbase)" >&2; exit 2 ;;
 esac; done
 echo ROUND30_DONE "$@"
