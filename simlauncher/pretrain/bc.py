@@ -63,8 +63,12 @@ class BCConfig:
     max_demos: int = 0
     """Use only the first N bags (sorted by path); 0 = all."""
     init_from: str = ""
-    """Start from this BC run's weights (its run dir: latest checkpoint; or one checkpoint file) with a fresh
-    optimiser, and train ``steps`` more (DAgger: fine-tune the student on the aggregated data). Empty: random init."""
+    """Start from this BC run's weights (its run dir: latest checkpoint; or one checkpoint file) and train ``steps``
+    more (DAgger: fine-tune the student on the aggregated data). Empty: random init."""
+    init_optimizer: bool = False
+    """With ``init_from``, also take that checkpoint's optimiser state (Adam's moments), so training goes on as the
+    old run would have with the new data. False: a fresh optimiser, whose first steps move every weight by about
+    the learning rate (thirtieth round: the student's loss on its own demos rose from 0.10 to 0.19)."""
 
 
 @dataclass
@@ -188,7 +192,8 @@ def train_bc(cfg: BCConfig, sources, run_dir: str | Path, resume: bool = True, p
         step = _restore(ckpt, model, opt)
         run.truncate_log(step)
     elif cfg.init_from:
-        _restore(_init_checkpoint(Path(cfg.init_from)), model)  # weights only; this run counts its own steps
+        # this run counts its own steps; the optimiser's own step count comes along with its moments
+        _restore(_init_checkpoint(Path(cfg.init_from)), model, opt if cfg.init_optimizer else None)
     aug = Augmenter(cfg.augment, seed=cfg.seed + step)
     gen = torch.Generator().manual_seed(cfg.seed + step)
     n = data.images.shape[0]

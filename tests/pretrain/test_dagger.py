@@ -181,3 +181,16 @@ def test_end_at_release_stops_at_the_first_let_go_after_a_grasp():
     steps = iter(range(100))
     ep = run_episode(env, "pick_place", lambda obs: np.zeros(4, np.float32), seed=0, stop=lambda info: next(steps) == 2)
     assert len(ep) == 3 and len(ep.sim_states) == 4 and not ep.truncated[-1]
+
+
+def test_init_optimizer_continues_the_runs_adam_instead_of_a_first_step_of_lr_everywhere(demos, student, tmp_path):
+    source = load_bc_policy(student)[1].head.state_dict()
+
+    def first_step_size(**kw) -> float:
+        run = tmp_path / f"one_step_{len(kw)}"
+        train_bc(BCConfig(steps=1, init_from=str(student), **TINY_BC, **kw), [demos / "bags"], run, progress=False)
+        moved = load_bc_policy(run)[1].head.state_dict()
+        return float(np.mean([(moved[k] - v).abs().mean().item() for k, v in source.items()]))
+
+    fresh, continued = first_step_size(), first_step_size(init_optimizer=True)
+    assert fresh > 1.5 * continued > 0, (fresh, continued)  # a fresh Adam's first step is ~lr on every weight

@@ -8,8 +8,10 @@
 #     dag2, ft2_S          the same with the student's own gripper commands kept (--no-relabel-gripper)
 #     dag3, ft3_S          dag1 / ft1 with the labeller closing within 1.5 cm instead of 6 mm (--label-close-radius-m)
 #     dag4, ft4_S          dag3 / ft3 with each episode ended at the first let-go after a grasp (--end-at-release)
-#     agg1_S               the nineteenth round's recipe from scratch on demos + dag1 (3000 steps, BC seed S)
-#     eval_RUN_STEP        export that checkpoint; stage breakdown on the 20 evaluation scenes in `real` and the twin
+#     ft0_S                the control: the same fine-tune of the student on the demos alone
+#     ft0o_S, ft4o_S       ft0 / ft4 with the student's optimiser state restored too (--init-optimizer)
+#     agg1_S, agg4_S       the nineteenth round's recipe from scratch on demos + dag1 / dag4 (3000 steps, BC seed S)
+#     eval_RUN_STEP        export that checkpoint (STEP A-B: the mean of the checkpoints A..B, tail averaging); stage breakdown on the 20 evaluation scenes in `real` and the twin
 #     unseen_RUN_STEP      the same export on 60 unseen scenes in `real` (scene base 5000, as the twenty-ninth round)
 #     unseenbase           the launch BC itself on those 60 scenes (the twenty-ninth round's 43 of 60 through the agent)
 set -euo pipefail
@@ -37,15 +39,21 @@ for stage in "$@"; do case $stage in
   dag4)    # dag3, each episode ended at the first let-go after a grasp (--end-at-release)
     $P pretrain dagger --out $D/dagger4_states --policy $STUDENT/bc_policy.rec --task pick_insert --profile $L --episodes 100 --seed 100 --label-close-radius-m 0.015 --end-at-release
     $P pretrain render $D/dagger4_states --out $D/dagger4_128 --task pick_insert --profile $L --image-size 128 --workers 1 --seed 100 ;;
+  ft0_*)   # the control: the same fine-tune on the demos alone
+    s=${stage#ft0_}
+    $P pretrain bc $D/dslot_lat1_128 --run-dir $D/bc_dag0ft_s$s --init-from $STUDENT --steps 1500 --seed $s $BCARGS ;;
+  ft0o_*|ft4o_*)   # ft0 / ft4 with the student's optimiser state too (--init-optimizer): its training continued
+    k=${stage%%_*}; k=${k#ft}; k=${k%o}; s=${stage#ft*_}; data=$D/dslot_lat1_128; [ $k = 0 ] || data="$data $D/dagger${k}_128"
+    $P pretrain bc $data --run-dir $D/bc_dag${k}fto_s$s --init-from $STUDENT --init-optimizer --steps 1500 --seed $s $BCARGS ;;
   ft2_*|ft3_*|ft4_*)
     k=${stage%%_*}; k=${k#ft}; s=${stage#ft*_}
     $P pretrain bc $D/dslot_lat1_128 $D/dagger${k}_128 --run-dir $D/bc_dag${k}ft_s$s --init-from $STUDENT --steps 1500 --seed $s $BCARGS ;;
   ft1_*)
     s=${stage#ft1_}
     $P pretrain bc $D/dslot_lat1_128 $D/dagger1_128 --run-dir $D/bc_dag1ft_s$s --init-from $STUDENT --steps 1500 --seed $s $BCARGS ;;
-  agg1_*)
-    s=${stage#agg1_}
-    $P pretrain bc $D/dslot_lat1_128 $D/dagger1_128 --run-dir $D/bc_dag1agg_s$s --steps 3000 --seed $s $BCARGS ;;
+  agg1_*|agg4_*)
+    k=${stage%%_*}; k=${k#agg}; s=${stage#agg*_}
+    $P pretrain bc $D/dslot_lat1_128 $D/dagger${k}_128 --run-dir $D/bc_dag${k}agg_s$s --steps 3000 --seed $s $BCARGS ;;
   eval_*)
     rest=${stage#eval_}; run=${rest%_*}; step=${rest##*_}; E=$(export_of $run $step)
     for prof in real $L; do
@@ -58,6 +66,6 @@ for stage in "$@"; do case $stage in
   unseenbase)
     F=$OUTD/unseen60_bc_slotlat128_s0_3000.json
     [ -f $F ] || $P pretrain eval --policy $STUDENT/bc_policy.rec --task pick_insert --profile real --episodes 60 --seed 5000 --image-size 128 --out $F ;;
-  *) echo "unknown stage $stage (dag1, dag2, dag3, dag4, ft1_S, ft2_S, ft3_S, ft4_S, agg1_S, eval_RUN_STEP, unseen_RUN_STEP, unseenbase)" >&2; exit 2 ;;
+  *) echo "unknown stage $stage (dag1, dag2, dag3, dag4, ft0_S, ft0o_S, ft4o_S, ft1_S, ft2_S, ft3_S, ft4_S, agg1_S, agg4_S, eval_RUN_STEP, unseen_RUN_STEP, unseenbase)" >&2; exit 2 ;;
 esac; done
 echo ROUND30_DONE "$@"
