@@ -68,7 +68,7 @@ class BCConfig:
     init_optimizer: bool = False
     """With ``init_from``, also take that checkpoint's optimiser state (Adam's moments), so training goes on as the
     old run would have with the new data. False: a fresh optimiser, whose first steps move every weight by about
-    the learning rate (thirtieth round: the student's loss on its own demos rose from 0.10 to 0.19)."""
+    the learning rate (Adam's first update is ±lr wherever the gradient is not zero)."""
 
 
 @dataclass
