@@ -37,17 +37,17 @@ class DaggerConfig:
     """The labelling expert's approach (one Markov in every phase: sim_node.expert.RELABEL_TASKS)."""
     relabel_gripper: bool = True
     """Store the expert's gripper command too. False: the stored gripper command is the one the student executed,
-    and only the arm motion is relabelled — the expert's close trigger (within 6 mm of the grasp point) is
-    narrower than where a student's close already grasps (pick_insert: from ~1.7 cm), so its gripper labels
-    say "open" where closing works (thirtieth round: a BC fine-tuned on them never grasped)."""
+    and only the arm motion is relabelled — the expert closes within 6 mm of the grasp point, pick_insert's
+    student on the way down (median 1.9 cm, thirtieth round), so at the student's closing states the expert's
+    gripper label says "open"."""
     label_close_radius_m: float = 0.006
     """The labelling expert closes within this distance of the grasp point (sim_node.expert.FUNNEL_CLOSE_M, 6 mm,
-    where its own controller gets; pick_insert's student starts its close ~1.7 cm off, and the reward pays a close
-    within 1.5 cm, sim_node.tasks.CLOSE_RADIUS)."""
+    where its own controller gets; pick_insert's student starts its close 1.9 cm off (median), and the reward pays
+    a close within 1.5 cm, sim_node.tasks.CLOSE_RADIUS)."""
     end_at_release: bool = False
-    """End each episode at the first step the object is no longer held after a grasp (a release or a drop). In the
-    latency-1 twin most of pick_insert's student episodes release the toast onto the slot without inserting it and
-    then hover over it, and those states outnumbered its approach states (thirtieth round)."""
+    """End each episode at the first step the object is no longer held after a grasp (a release or a drop): what
+    follows is a failed insertion's or a drop's aftermath, labelled "approach again" (on pick_insert's latency-1
+    twin 2789 of the student's 13 363 steps, thirtieth round)."""
     expert_mix: float = 0.0
     """Probability per step that the expert's own command is executed instead of the student's (DAgger's β;
     0: the student drives throughout)."""
@@ -120,7 +120,7 @@ class StudentDriver:
         return self.student_action
 
 
-def _dagger_worker(args) -> tuple[list[str], int, int]:
+def _dagger_worker(args) -> tuple[list[str]]:
     cfg, out_dir, indices = args
     import torch
 
@@ -130,7 +130,7 @@ def _dagger_worker(args) -> tuple[list[str], int, int]:
     env = resolve_factory(cfg.env_factory)(cfg.task, profile=cfg.profile, image_size=cfg.image_size, render=True,
                                            camera_jitter=(cfg.jitter_pos_m, cfg.jitter_angle_deg), seed=cfg.seed)
     student = eval_actor(EvalConfig(policy=cfg.policy, task=cfg.task))
-    saved, successes, steps = [], 0, 0
+    saved = []
     for k in indices:
         seed = cfg.seed * 1_000_003 + int(k)
         rng = np.random.default_rng([seed, 0xDA66])
@@ -146,9 +146,7 @@ def _dagger_worker(args) -> tuple[list[str], int, int]:
             shutil.rmtree(path)  # a half-written bag from an interrupted run
         ep.save(path)
         saved.append(str(path))
-        successes += int(ep.success)
-        steps += len(ep)
-    return saved, successes, steps
+    return (saved,)
 
 
 def collect_dagger(cfg: DaggerConfig, out_dir: str | Path) -> dict:
