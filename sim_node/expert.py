@@ -87,8 +87,7 @@ class ScriptedExpert:
         ``act`` advances its phase on its own commands; under another driver the phase is first re-read from
         the scene: an object held (``logic.grasped``) before the expert closed, or still held after its release,
         means carry; an object no longer held while carrying (dropped, or the close missed) means approach
-        again, gripper open. Only an
-        approach that is Markov in every phase relabels (``RELABEL_TASKS``)."""
+        again, gripper open. Only an approach that is Markov in every phase relabels (``RELABEL_TASKS``)."""
         check_relabel(self.task, self.approach)
         held = env.logic.grasped(env.scene_state())
         if held and (self.phase < 2 or self.phase >= 7):  # closed before the expert would, or never let go
@@ -187,8 +186,8 @@ class ScriptedExpert:
 
     def _funnel(self, env, tcp, grasp) -> np.ndarray:
         """Markov approach ('funnel'): aim at FUNNEL_SLOPE × (xy error) above the grasp point, capped at 10 cm,
-        gripper open; within ``close_radius_m`` (6 mm) of the grasp point go to the closing phase. Far away it rises to 10 cm, and it
-        descends as it centres, never below the cone — no hidden phase, no timeout."""
+        gripper open; within ``close_radius_m`` (6 mm) of the grasp point go to the closing phase. Far away it
+        rises to 10 cm, and it descends as it centres, never below the cone — no hidden phase, no timeout."""
         err_xy = float(np.linalg.norm(grasp[:2] - tcp[:2]))
         if self._near(env, grasp, self.close_radius_m):
             self.phase, self.count = 2, 0

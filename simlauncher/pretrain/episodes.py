@@ -136,7 +136,7 @@ def run_episode(env, task: str, act: Callable[[dict], np.ndarray], seed: int, me
 
     With ``perturb``, the env executes ``perturb(action)`` while the stored action stays ``act``'s label
     (DART, Laskey et al. 2017: the demos visit the states a slightly wrong learner reaches, labelled with the
-    expert's correction). With ``drive``, the env executes ``drive(obs)`` (after ``perturb``, if any) and
+    expert's correction). With ``drive``, the env executes ``drive(obs)`` (then ``perturb``, if given) and
     ``act`` only labels (DAgger, Ross et al. 2011: the learner's own states, labelled by the expert); ``act``
     is called first, so a labeller that reads the env sees the state the observation came from. ``stop(info)``
     true after a step ends the recording there (neither terminated nor truncated)."""
