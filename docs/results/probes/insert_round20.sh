@@ -28,7 +28,8 @@ set -euo pipefail
 cd "$(dirname "$0")/../../.."   # the repository root
 export MUJOCO_GL=egl OMP_NUM_THREADS=1
 D=runs/exp/pick_insert; S=runs/exp/pick_insert_sel19; BC=$D/bc_slotlat128_s0/bc_policy.rec
-export OUT=runs/probe20 TASK=pick_insert IMAGE_SIZE=128 SIM=$D/dslot_lat1_128 STEPS=15000
+# OUT and STEPS may be overridden (insert_round31.sh continues copies of these runs to 30 000 in runs/probe31)
+export OUT=${OUT:-runs/probe20} TASK=pick_insert IMAGE_SIZE=128 SIM=$D/dslot_lat1_128 STEPS=${STEPS:-15000}
 run() { docs/results/probes/warm_probe_run.sh "$@" --agent gripper_epsilon=0.1 --eval-every 1000; }
 sl() { BC=$BC REAL="$S/sel_0/*" run "$@"; }
 ibrl() { METHOD=ibrl BC=$S/bc_human.rec REAL="$D/human0_funnel128/*" run "$@"; }
