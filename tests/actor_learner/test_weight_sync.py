@@ -109,9 +109,12 @@ def test_swap_never_waits_for_a_loader_that_is_writing(bc_path):
     pol = ActorPolicy(TASK, "simlauncher", bc_path)
     pol.prepare(_trained_like(pol), {"version": 1})
     with pol._lock:  # the loader is writing the spare right now
-        t0 = time.perf_counter()
-        assert pol.try_swap() is None
-        assert time.perf_counter() - t0 < 0.01
+        # the control thread asks; a blocking acquire would wait for this lock, which is held until the check ends
+        result = []
+        control = threading.Thread(target=lambda: result.append(pol.try_swap()), daemon=True)
+        control.start()
+        control.join(timeout=5.0)
+        assert not control.is_alive() and result == [None]
     assert pol.try_swap()["version"] == 1
 
 
