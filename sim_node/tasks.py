@@ -194,7 +194,8 @@ class TaskLogic:
         xy = float(np.linalg.norm(s.obj_pos[:2] - g[:2]))
         return 0.45 * depth + 0.3 * (1.0 - float(np.tanh(xy / 0.01))) + 0.25 * float(s.grip[0] / (2 * mjcf.FINGER_MAX))
 
-    def _grasp_point(self, s: SceneState) -> np.ndarray:
+    def grasp_point(self, s: SceneState) -> np.ndarray:
+        """Where the reward measures the reach to (pick_insert: the expert's grasp height on the toast)."""
         if self.name == "pick_insert":
             return s.obj_pos + np.array([0, 0, mjcf.TOAST_HALF[2] - 0.022])  # the expert's grasp height
         if self.name == "dex_grasp":
@@ -207,7 +208,7 @@ class TaskLogic:
         the toast/can over). A floor, not a moving target: attempts 8-10 measured the distance to a point
         raised with the xy error, which at any height is nearest at xy error = height / 2 — centring over the
         object did not pay, and the policies hovered 9-11 cm above it, offset sideways."""
-        pt = self._grasp_point(s)
+        pt = self.grasp_point(s)
         d = float(np.linalg.norm(s.tcp - pt))
         if self.name not in UPRIGHT_TASKS:
             return d

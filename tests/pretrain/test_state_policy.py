@@ -156,7 +156,7 @@ def test_toppled_objects_pay_less_and_the_reach_comes_from_above(task):
     toppled = logic.dense_reward(_scene(task, obj, obj + [0, 0, 0.2], grip, {}, tipped), False)
     assert upright > 0.0 and toppled == pytest.approx(upright * 0.5, rel=0.2)
     # 6 cm to the side at grasp height pays less than 6 cm above the object's top: the fingers would sweep it over.
-    top = logic._grasp_point(_scene(task, obj, obj, grip, {}))
+    top = logic.grasp_point(_scene(task, obj, obj, grip, {}))
     side = logic.dense_reward(_scene(task, obj, top + [0.06, 0, 0], grip, {}), False)
     above = logic.dense_reward(_scene(task, obj, top + [0, 0, 0.06], grip, {}), False)
     assert above > side
@@ -190,7 +190,7 @@ def test_upright_objects_are_approached_with_an_open_hand():
 
     logic = TASK_LOGIC["pick_insert"]
     toast = np.array([0.5, -0.12, 0.045])
-    top = logic._grasp_point(_scene("pick_insert", toast, toast, [0.08], {}))
+    top = logic.grasp_point(_scene("pick_insert", toast, toast, [0.08], {}))
     far = top + [0.0, 0.0, 0.06]
     assert logic.dense_reward(_scene("pick_insert", toast, far, [0.08], {}), False) > \
         logic.dense_reward(_scene("pick_insert", toast, far, [0.0], {}), False)

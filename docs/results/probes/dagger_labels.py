@@ -23,7 +23,6 @@ def main() -> None:
                     help="the profile the bags were recorded in (its state layout)")
     ap.add_argument("--json", default="", help="write the summary here")
     a = ap.parse_args()
-    from sim_node import mjcf
     from sim_node.env import SimLauncherEnv
     from simlauncher.pretrain.episodes import SimEpisode
 
@@ -37,8 +36,7 @@ def main() -> None:
         for state in ep.sim_states:
             env.set_state(state)
             s = env.scene_state()
-            grasp = s.obj_pos + np.array([0, 0, mjcf.TOAST_HALF[2] - 0.022])  # the expert's grasp point
-            dist.append(float(np.linalg.norm(s.tcp - grasp)))
+            dist.append(float(np.linalg.norm(s.tcp - env.logic.grasp_point(s))))  # the expert's grasp point
             width.append(float(s.grip[0]))
             held.append(bool(env.logic.grasped(s)))
         rows += [(float(ep.actions[t, -1]), held[t], dist[t]) for t in range(len(ep))]
