@@ -70,32 +70,55 @@ def _build_node(cfg_args):
             self.task = get_task(self.cfg.task)
             self.rejections = RejectionCounter(log=self.get_logger().warning)
             self._needed_joints = required_joints(self.task)
-            policy, self.loader = None, None
-            if self.cfg.mode != "teleop":
-                from actor_node.policy import ActorPolicy, WeightLoader
-                policy = ActorPolicy(self.task, self.cfg.method, self.cfg.bc_policy, seed=self.cfg.seed,
-                                      agent_overrides=self.cfg.agent_overrides)
-                # decode + load on a background thread; the control step only swaps (issue 6)
-                # Ready weights are swapped by a guard-condition callback on this (single-threaded) executor:
-                # at once, yet never inside a control step, which runs on the same thread.
-                self._weights_ready_gc = self.create_guard_condition(self.core_swap_weights)
-                # realtime: one step below the loop, so on a busy machine ~10 ms of decoding every few seconds
-                # is not queued behind other jobs (weight-sync tail, docs/bench/system.md) yet never preempts a step
-                rt = max(1, self.cfg.realtime_priority - 1) if self.cfg.realtime_priority > 0 else 0
-                self.loader = WeightLoader(_decode_weights, policy.prepare, self._weights_rejected,
-                                           on_ready=self._weights_ready_gc.trigger, realtime_priority=rt)
-            recorder = None
-            if self.cfg.record:
-                from actor_node.core import BackgroundRecorder
-                from actor_node.recorder import BagRecorder
-                recorder = BackgroundRecorder(BagRecorder(self.cfg.run_dir, self.task, self.cfg.robot,
-                                                          separate_failures=self.cfg.mode == "collect"),
-                                              on_error=self.get_logger().error, gated=True)
-            self.core = ActorCore(self.cfg, self.task, policy, recorder)
+            self.core = ActorCore(self.cfg, self.task, self._make_policy(), self._make_recorder())
             lock = self.cfg.control == "lockstep"
             self.asm = ObservationAssembler(self.task, "exact" if lock else self.cfg.assembly,
                                             max_age_ns=int(1.5e9 / self.cfg.rate_hz))
             self.t = topics.RobotTopics(self.cfg.robot)
+            self._subscribe(lock)
+            self._advertise(lock)
+            self._init_loop_state()
+            self._start_timers(lock)
+            self._msgs = dict(DiagnosticArray=DiagnosticArray, DiagnosticStatus=DiagnosticStatus, KeyValue=KeyValue)
+            self._codec = dict(action_to_msg=action_to_msg, record_to_msg=record_to_msg)
+            self._tune_process()
+            self.get_logger().info(
+                f"actor {self.core.actor_id}: task={self.task.name} method={self.cfg.method} mode={self.cfg.mode} "
+                f"control={self.cfg.control} robot=/{self.cfg.robot} run_dir={self.cfg.run_dir}"
+                + (f" agent_overrides={self.cfg.agent_overrides}" if self.cfg.agent_overrides else ""))
+
+        # ---- construction: each piece of the node, in the order __init__ builds it -----------
+        def _make_policy(self):
+            """The RL + BC policy and its background weight loader (``self.loader``); none in teleop."""
+            self.loader = None
+            if self.cfg.mode == "teleop":
+                return None
+            from actor_node.policy import ActorPolicy, WeightLoader
+            policy = ActorPolicy(self.task, self.cfg.method, self.cfg.bc_policy, seed=self.cfg.seed,
+                                 agent_overrides=self.cfg.agent_overrides)
+            # decode + load on a background thread; the control step only swaps (issue 6)
+            # Ready weights are swapped by a guard-condition callback on this (single-threaded) executor:
+            # at once, yet never inside a control step, which runs on the same thread.
+            self._weights_ready_gc = self.create_guard_condition(self.core_swap_weights)
+            # realtime: one step below the loop, so on a busy machine ~10 ms of decoding every few seconds
+            # is not queued behind other jobs (weight-sync tail, docs/bench/system.md) yet never preempts a step
+            rt = max(1, self.cfg.realtime_priority - 1) if self.cfg.realtime_priority > 0 else 0
+            self.loader = WeightLoader(_decode_weights, policy.prepare, self._weights_rejected,
+                                       on_ready=self._weights_ready_gc.trigger, realtime_priority=rt)
+            return policy
+
+        def _make_recorder(self):
+            """The MCAP bag recorder, writing on its own thread; none unless ``record`` is set."""
+            if not self.cfg.record:
+                return None
+            from actor_node.core import BackgroundRecorder
+            from actor_node.recorder import BagRecorder
+            return BackgroundRecorder(BagRecorder(self.cfg.run_dir, self.task, self.cfg.robot,
+                                                  separate_failures=self.cfg.mode == "collect"),
+                                      on_error=self.get_logger().error, gated=True)
+
+        def _subscribe(self, lock):
+            """The robot's observations, the learner's weights / acks / pace, and teleop input."""
             obs_qos = qos.OBSERVATION if lock else qos.SENSOR
             for cam in self.task.cameras:
                 name = self.t.image_masked(cam) if self.cfg.image_topic == "image_masked" else self.t.image_raw(cam)
@@ -111,6 +134,9 @@ def _build_node(cfg_args):
                 self._teleop_action = None
                 self.create_subscription(JointState, self.t.teleop_command, self._on_teleop, qos.COMMAND)
                 self.create_subscription(String, self.t.teleop_events, self._on_teleop_event, qos.STATUS)
+
+        def _advertise(self, lock):
+            """Commands (optionally on a deadline thread), transitions, diagnostics and the reset client."""
             self.cmd_pub = self.create_publisher(JointState, self.t.command, qos.COMMAND)
             self.deadline = None
             if self.cfg.command_delay_ms > 0 and not lock:
@@ -120,30 +146,32 @@ def _build_node(cfg_args):
             self.tr_pub = self.create_publisher(UInt8MultiArray, topics.TRANSITIONS_TOPIC, qos.TRANSITIONS)
             self.diag_pub = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS_TOPIC, qos.STATUS)
             self.reset_cli = self.create_client(Trigger, self.t.reset_service)
-            self._state = "reset"  # reset -> awaiting_first -> running
+
+        def _init_loop_state(self):
+            """The episode state machine starts in ``reset``: reset -> awaiting_first -> running."""
+            self._state = "reset"
             self._deferred = None
             self._first_obs = None
             self._reset_after_stamp = -1
             self._reset_future = None
             self._last_stamp = -1
             self._last_progress = 0.0
+
+        def _start_timers(self, lock):
             self.create_timer(0.2, self._housekeeping)
             # 50 Hz retries only while something waits (a reset, a held step): an idle 50 Hz timer costs the
             # executor ~5 % of a core in wake-ups (py-spy, issue 6) on the core the sim and tracker share
             self._retry_timer = self.create_timer(0.02, self._retry_deferred)
             if not lock and self.cfg.assembly == "latest":
                 self.create_timer(1.0 / self.cfg.rate_hz, self._on_tick)
-            self._msgs = dict(DiagnosticArray=DiagnosticArray, DiagnosticStatus=DiagnosticStatus, KeyValue=KeyValue)
-            self._codec = dict(action_to_msg=action_to_msg, record_to_msg=record_to_msg)
+
+        def _tune_process(self):
+            """GC and GIL settings, then realtime priorities: this thread runs the executor (the loop);
+            DDS threads and the bag writer go one tier below it."""
             _tune_runtime(self.core)
             from simlauncher.realtime import apply_realtime
-            # this thread runs the executor (the loop); DDS threads and the bag writer go one tier below it
             for warning in apply_realtime(self.cfg.realtime_priority, self.cfg.realtime_worker_priority):
                 self.get_logger().warning(warning)
-            self.get_logger().info(
-                f"actor {self.core.actor_id}: task={self.task.name} method={self.cfg.method} mode={self.cfg.mode} "
-                f"control={self.cfg.control} robot=/{self.cfg.robot} run_dir={self.cfg.run_dir}"
-                + (f" agent_overrides={self.cfg.agent_overrides}" if self.cfg.agent_overrides else ""))
 
         # ---- decoding: bad messages are counted and dropped, never crash the loop ----------
         def _decode(self, source, fn, msg):
