@@ -7,11 +7,33 @@ viewpoints differ); the output is the concatenation over cameras, ``feature_dim`
 """
 from __future__ import annotations
 
+import os
+import platform
 from dataclasses import dataclass
 
 import torch
 import torch.nn.functional as F
 from torch import nn
+
+REPRODUCIBLE_ONEDNN_ISA = "AVX2"
+"""oneDNN kernel set the convolutions run with on x86-64 unless DNNL_MAX_CPU_ISA says otherwise."""
+
+
+def pin_onednn_isa() -> None:
+    """Run the convolutions with the same oneDNN kernels on every x86-64 host.
+
+    oneDNN picks its convolution kernels by the CPU's widest vector ISA, and AVX2 and AVX-512 sum in different
+    orders: the same seed's 1500-step pick_place BC ended at loss 0.324 with AVX2 and 0.363 with AVX-512 and solved
+    19 against 16 of the 20 evaluation scenes (docs/results.md, "Reproducibility across CPUs"). AVX2 is on every
+    x86-64 machine these numbers were and will be measured on, so it is the one kernel set that makes a seed's result
+    the same everywhere. oneDNN reads the variable at its first convolution, which is after this module loads;
+    a user's own setting wins; other architectures are left alone.
+    """
+    if platform.machine().lower() in ("x86_64", "amd64"):
+        os.environ.setdefault("DNNL_MAX_CPU_ISA", REPRODUCIBLE_ONEDNN_ISA)
+
+
+pin_onednn_isa()
 
 
 @dataclass(frozen=True)

@@ -33,7 +33,8 @@ def test_suite_runs_in_parallel_records_and_resumes(tmp_path, artifacts):
     run = suite.runs[0]
     meta = json.loads(open(os.path.join(run.config.out_dir, "run.json")).read())
     assert meta["seed"] == 0 and meta["config"]["method"] == "simlauncher" and meta["git_commit"]
-    assert {"platform", "cpu_count", "torch"} <= set(meta["machine"]) and "finished_utc" in meta
+    assert {"platform", "cpu_count", "cpu", "torch_cpu_capability", "dnnl_max_cpu_isa", "torch"} <= set(meta["machine"])
+    assert "finished_utc" in meta
     assert any("[2/2] done" in line for line in logs)
     assert run_suite(suite, log=logs.append) == [] and "2 already done" in logs[-1]  # nothing reruns
 
