@@ -22,12 +22,13 @@ REPRODUCIBLE_ONEDNN_ISA = "AVX2"
 def pin_onednn_isa() -> None:
     """Run the convolutions with the same oneDNN kernels on every x86-64 host.
 
-    oneDNN picks its convolution kernels by the CPU's widest vector ISA, and AVX2 and AVX-512 sum in different
-    orders: the same seed's 1500-step pick_place BC ended at loss 0.324 with AVX2 and 0.363 with AVX-512 and solved
-    19 against 16 of the 20 evaluation scenes (docs/results.md, "Reproducibility across CPUs"). AVX2 is on every
-    x86-64 machine these numbers were and will be measured on, so it is the one kernel set that makes a seed's result
-    the same everywhere. oneDNN reads the variable at its first convolution, which is after this module loads;
-    a user's own setting wins; other architectures are left alone.
+    oneDNN picks its convolution kernels by the CPU's widest vector ISA, and its AVX2 and AVX-512 kernels sum in
+    different orders, so one seed trains a different BC on each: pick_place's seed-1 launch BC ended at loss 0.324
+    with AVX2 and 0.363 with AVX-512 and solved 19 against 16 of the 20 evaluation scenes; dex_grasp's seed-0 BC 15
+    against 16 (docs/results.md, thirty-second round). Pinning one kernel set makes a seed mean the same numbers on
+    every host, and AVX2 is the set every x86-64 host here has. Rounds that ran on an AVX-512 host (dex_grasp's
+    sixteenth and seventeenth) repeat with DNNL_MAX_CPU_ISA=AVX512_CORE on one. oneDNN reads the variable at its
+    first convolution, after this module loads; a user's own setting wins; other architectures are left alone.
     """
     if platform.machine().lower() in ("x86_64", "amd64"):
         os.environ.setdefault("DNNL_MAX_CPU_ISA", REPRODUCIBLE_ONEDNN_ISA)

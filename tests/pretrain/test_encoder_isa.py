@@ -30,8 +30,8 @@ def test_a_users_own_isa_setting_wins():
 
 @x86_only
 def test_encoder_gradients_are_the_same_as_with_avx2_whatever_the_host_has():
-    # On an AVX-512 host, without the pin, the gradient sums differ in the eighth digit (seen on an AMD EPYC with
-    # AVX-512: -25815.0999 against -25815.1008); on an AVX2 host they match anyway.
+    # On an AVX-512 host, without the pin, the gradient sums differ in the sixth significant digit (an AMD EPYC:
+    # -25815.0999 against -25815.1008); on an AVX2 host they match anyway.
     code = ("import torch; from simlauncher.nn.encoder import EncoderConfig, ImageEncoder; torch.manual_seed(0); "
             "enc = ImageEncoder(EncoderConfig(num_cameras=1, input_size=64, feature_dim=16)); "
             "x = torch.randint(0, 256, (32, 1, 64, 64, 3), dtype=torch.uint8); enc(x).pow(2).sum().backward(); "

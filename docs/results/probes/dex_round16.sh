@@ -7,6 +7,9 @@
 #   docs/results/probes/dex_round16.sh            (every step resumes: finished outputs are kept)
 set -euo pipefail
 cd "$(dirname "$0")/../../.."   # the repository root
+# This round ran on an AVX-512 host: its numbers repeat with the oneDNN convolutions that host used (the encoder
+# pins AVX2 otherwise; docs/results.md, thirty-second round). dex_inputs.sh needs the same setting for its BCs.
+export DNNL_MAX_CPU_ISA=${DNNL_MAX_CPU_ISA:-AVX512_CORE}
 export MUJOCO_GL=egl OMP_NUM_THREADS=1
 D=runs/exp/dex_grasp; C=$D/cands; S=runs/exp/dex_grasp_sel; mkdir -p $C $S
 cands=()

@@ -8,6 +8,9 @@
 #   docs/results/probes/dex_round17.sh ibrl N   IBRL (human-BC head, human demos) with the 0.05 residual, seed N
 set -euo pipefail
 cd "$(dirname "$0")/../../.."   # the repository root
+# This round ran on an AVX-512 host: its numbers repeat with the oneDNN convolutions that host used (the encoder
+# pins AVX2 otherwise; docs/results.md, thirty-second round). dex_inputs.sh needs the same setting for its BCs.
+export DNNL_MAX_CPU_ISA=${DNNL_MAX_CPU_ISA:-AVX512_CORE}
 D=runs/exp/dex_grasp; S=runs/exp/dex_grasp_sel
 export OUT=runs/probe17 TASK=dex_grasp SIM=$D/dsim STEPS=15000 BC=$D/bc_sim_s0/bc_policy.rec REAL="$S/sel_1/*"
 run() { docs/results/probes/warm_probe_run.sh "$@" --eval-every 1000; }
