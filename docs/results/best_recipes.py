@@ -66,13 +66,18 @@ RECIPES = {
          "SimLauncher with the frozen distilled actor": (
              "probes/dex_selection/sl_dex_nomargin.evals.csv",
              *(f"{_DEX}/sl_dex_nomargin{s}.evals.csv" for s in ("_s1", "_s2"))),
-         "IBRL": tuple(f"probes/dex_selection/ibrl_dex_margin002{s}.evals.csv" for s in ("", "_s1", "_s2")),
-         "RLPD": tuple(f"probes/dex_selection/rlpd_dex{s}.evals.csv" for s in ("", "_s1", "_s2"))},
-        "IBRL seed 2 and RLPD seeds 1-2 ran on rebuilt inputs: the same pair counts and human-BC head (14/20), the "
-        "launch BC 15/20 alone instead of 16/20 (twenty-third round)"),
-    # The same recipe and baselines on the inputs this machine rebuilt (the row above's launch BC and D_real are gone).
+         # seed 2 of IBRL and seed 1 of RLPD on these (AVX-512-built) inputs: thirty-second round
+         "IBRL": ("probes/dex_selection/ibrl_dex_margin002.evals.csv", "probes/dex_selection/ibrl_dex_margin002_s1.evals.csv",
+                  "probes/dex_selection/round32_ibrl_dex_margin002_s2_avx512.evals.csv"),
+         "RLPD": ("probes/dex_selection/rlpd_dex.evals.csv", "probes/dex_selection/round32_rlpd_dex_s1_avx512.evals.csv",
+                  "probes/dex_selection/rlpd_dex_s2.evals.csv")},
+        "inputs built with AVX-512 convolution kernels (repeat with DNNL_MAX_CPU_ISA=AVX512_CORE; thirty-second round, "
+        "which also ran IBRL seed 2 and RLPD seed 1 on them); RLPD seed 2 ran on the AVX2 rebuild (twenty-third round)"),
+    # The same recipe and baselines on the inputs rebuilt with AVX2 convolution kernels (twenty-third round on).
     "dex_grasp, rebuilt inputs": Recipe(
-        "actor_residual_scale=0.05 actor_update_after=1000", "twenty-sixth to twenty-ninth rounds", 75.0,
+        "actor_residual_scale=0.05 actor_update_after=1000",
+        "twenty-sixth to twenty-ninth rounds; built with AVX2 convolution kernels, the encoder's default since the "
+        "thirty-second round", 75.0,
         {"SimLauncher": tuple(f"ros_recipe/dex_grasp/inprocess_rebuilt{s}.evals.csv" for s in ("", "_s1", "_s2")),
          "SimLauncher with the frozen distilled actor": tuple(
              f"probes/dex_selection/round27_sl_frozen_rebuilt_s{s}.evals.csv" for s in range(3)),
