@@ -12,15 +12,14 @@ import dataclasses
 import json
 import multiprocessing as mp
 import os
-import platform
 import subprocess
-import sys
 import time
 import traceback
 from pathlib import Path
 from typing import Callable
 
 from simlauncher.experiments.suite import RunSpec, Suite
+from simlauncher.machine import machine_info  # noqa: F401  (re-exported: run.json, commit_run.py, ros_recipe.py)
 
 RESULT = "result.json"
 META = "run.json"
@@ -35,29 +34,6 @@ def git_commit(cwd: str | Path = ".") -> str:
     except (OSError, subprocess.SubprocessError):
         return "unknown"
     return (sha or "unknown") + ("+dirty" if sha and dirty else "")
-
-
-def cpu_model() -> str:
-    """The CPU's model name from /proc/cpuinfo (Linux), else platform.processor()."""
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
-
-
-def machine_info() -> dict:
-    """What the numbers were measured on. The CPU's vector ISA is part of it: oneDNN picks its convolution kernels
-    by ISA (AVX2 against AVX-512 changes a 1500-step BC's loss in the second digit and its success on 20 scenes),
-    so the same seed gives the same numbers only where `DNNL_MAX_CPU_ISA` or the CPU match (docs/results.md)."""
-    import torch
-
-    return {"platform": platform.platform(), "python": sys.version.split()[0], "cpu_count": os.cpu_count(),
-            "cpu": cpu_model(), "torch_cpu_capability": torch.backends.cpu.get_cpu_capability(),
-            "dnnl_max_cpu_isa": os.environ.get("DNNL_MAX_CPU_ISA", "unset"),
-            "torch": torch.__version__, "torch_threads": 1, "hostname": platform.node()}
 
 
 def config_json(cfg) -> dict:

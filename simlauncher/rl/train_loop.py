@@ -18,6 +18,7 @@ from typing import Callable
 import numpy as np
 import torch
 
+from simlauncher.machine import machine_info
 from simlauncher.masking import masked_images
 from simlauncher.nn.encoder import EncoderConfig, ImageEncoder
 from simlauncher.nn.features import FeatureExtractor
@@ -345,11 +346,26 @@ def load_checkpointed_run(out: str | Path) -> "_Run":
     return run
 
 
+MACHINE_LOG = "machines.jsonl"
+"""One line per start of a run (resumes included): the env step it started from and the machine it ran on."""
+
+
+def log_machine(out: Path, env_step: int) -> None:
+    """Append this process's machine record to ``out/machines.jsonl``: a run resumed elsewhere says so, and
+    a seed whose numbers moved can be traced to a change of CPU or kernel setting (simlauncher.nn.encoder)."""
+    record = {"started_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), "env_step": env_step,
+              **machine_info()}
+    with open(out / MACHINE_LOG, "a") as f:
+        f.write(json.dumps(record) + "\n")
+
+
 def run_training(cfg: TrainConfig, env_factory: Callable[[int], object] | None = None) -> TrainResults:
     """Train (or resume) one run; ``env_factory(seed) -> gymnasium env`` defaults to SimLauncherEnv."""
     run = _Run(cfg, env_factory)
     run.out.mkdir(parents=True, exist_ok=True)
-    if not run.resume() and run.agent is not None:
+    resumed = run.resume()
+    log_machine(run.out, run.env_step)
+    if not resumed and run.agent is not None:
         run.warm_start = warm_start(run.agent, run.buffers, run.mix.as_dict(), cfg.batch_size, cfg.seed,
                                     progress=cfg.progress)
     env = run.env_factory(cfg.seed + run.env_step)

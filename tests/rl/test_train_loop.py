@@ -1,4 +1,5 @@
 """In-process training loop on the real sim env: demo bags in, CSV/PNG out, checkpoint and resume."""
+import json
 import os
 
 os.environ.setdefault("MUJOCO_GL", "egl")
@@ -64,6 +65,10 @@ def test_simlauncher_trains_checkpoints_and_resumes(inputs, tmp_path):
     assert r2.env_steps == 45 and r2.updates == r1.updates + 15 and r2.buffer_sizes["online"] == 45
     assert r2.episodes == 3
     assert r2.wall_s > r1.wall_s  # wall time adds up over the resume
+    # Each start says where it ran: the first from step 0, the resume from its checkpoint at 30.
+    starts = [json.loads(line) for line in (tmp_path / "run" / "machines.jsonl").read_text().splitlines()]
+    assert [m["env_step"] for m in starts] == [0, 30]
+    assert all({"cpu", "torch_cpu_capability", "dnnl_max_cpu_isa", "started_utc"} <= set(m) for m in starts)
     loaded = load_checkpointed_run(tmp_path / "run")  # what analysis scripts (docs/results/probes) read
     assert loaded.env_step == 45 and len(loaded.buffers["online"]) == 45 and loaded.cfg.steps == 45
     with pytest.raises(FileNotFoundError, match="latest.json"):
