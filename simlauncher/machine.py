@@ -4,7 +4,13 @@ from __future__ import annotations
 import os
 import platform
 import sys
+import time
 from pathlib import Path
+
+
+def utc_now() -> str:
+    """The current UTC time as the run records write it (ISO 8601, seconds, 'Z')."""
+    return time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())
 
 
 def cpu_model() -> str:

@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Callable
 
 from simlauncher.experiments.suite import RunSpec, Suite
-from simlauncher.machine import machine_info  # noqa: F401  (re-exported: run.json, commit_run.py, ros_recipe.py)
+from simlauncher.machine import machine_info, utc_now
 
 RESULT = "result.json"
 META = "run.json"
@@ -82,7 +82,7 @@ def run_one(spec: RunSpec, env_factory_spec: str = "", commit: str = "unknown") 
     out.mkdir(parents=True, exist_ok=True)
     meta = {"run_id": spec.run_id, "group": spec.group, "task": spec.task, "method": spec.method,
             "variant": spec.variant, "seed": spec.seed, "config": config_json(spec.config), "git_commit": commit,
-            "machine": machine_info(), "started_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
+            "machine": machine_info(), "started_utc": utc_now()}
     _write_json(out / META, meta)
     cfg = spec.config
     factory = EnvFactory(env_factory_spec, cfg.task, cfg.profile, cfg.image_size) if env_factory_spec else None
@@ -95,7 +95,7 @@ def run_one(spec: RunSpec, env_factory_spec: str = "", commit: str = "unknown") 
         return {"run_id": spec.run_id, "ok": False, "error": err["error"]}
     res.update(run_id=spec.run_id, ok=True, config=meta["config"], session_wall_s=time.perf_counter() - t0)
     (out / "error.json").unlink(missing_ok=True)
-    _write_json(out / META, {**meta, "finished_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+    _write_json(out / META, {**meta, "finished_utc": utc_now(),
                              "session_wall_s": res["session_wall_s"]})
     _write_json(out / RESULT, res)
     return res

@@ -15,6 +15,8 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
+IS_X86_64 = platform.machine().lower() in ("x86_64", "amd64")
+"""Whether this host is x86-64, the architecture the oneDNN ISA pin applies to."""
 REPRODUCIBLE_ONEDNN_ISA = "AVX2"
 """oneDNN kernel set the convolutions run with on x86-64 unless DNNL_MAX_CPU_ISA says otherwise."""
 
@@ -30,7 +32,7 @@ def pin_onednn_isa() -> None:
     sixteenth and seventeenth) repeat with DNNL_MAX_CPU_ISA=AVX512_CORE on one. oneDNN reads the variable at its
     first convolution, after this module loads; a user's own setting wins; other architectures are left alone.
     """
-    if platform.machine().lower() in ("x86_64", "amd64"):
+    if IS_X86_64:
         os.environ.setdefault("DNNL_MAX_CPU_ISA", REPRODUCIBLE_ONEDNN_ISA)
 
 

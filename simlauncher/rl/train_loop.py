@@ -18,7 +18,7 @@ from typing import Callable
 import numpy as np
 import torch
 
-from simlauncher.machine import machine_info
+from simlauncher.machine import machine_info, utc_now
 from simlauncher.masking import masked_images
 from simlauncher.nn.encoder import EncoderConfig, ImageEncoder
 from simlauncher.nn.features import FeatureExtractor
@@ -353,8 +353,7 @@ MACHINE_LOG = "machines.jsonl"
 def log_machine(out: Path, env_step: int) -> None:
     """Append this process's machine record to ``out/machines.jsonl``: a run resumed elsewhere says so, and
     a seed whose numbers moved can be traced to a change of CPU or kernel setting (simlauncher.nn.encoder)."""
-    record = {"started_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), "env_step": env_step,
-              **machine_info()}
+    record = {"started_utc": utc_now(), "env_step": env_step, **machine_info()}
     with open(out / MACHINE_LOG, "a") as f:
         f.write(json.dumps(record) + "\n")
 

@@ -11,7 +11,7 @@ import re
 import shutil
 from pathlib import Path
 
-from simlauncher.experiments.runner import machine_info
+from simlauncher.machine import machine_info
 from simlauncher.rl.train_loop import saved_config
 
 

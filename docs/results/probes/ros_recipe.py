@@ -68,7 +68,7 @@ def main() -> None:
 
 
 def save(args, ev: dict) -> None:
-    from simlauncher.experiments.runner import machine_info
+    from simlauncher.machine import machine_info
 
     actor, learner = args.episodes.parent, Path(ev["learner"])
     args.save.mkdir(parents=True, exist_ok=True)
