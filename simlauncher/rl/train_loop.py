@@ -354,8 +354,26 @@ def log_machine(out: Path, env_step: int) -> None:
     """Append this process's machine record to ``out/machines.jsonl``: a run resumed elsewhere says so, and
     a seed whose numbers moved can be traced to a change of CPU or kernel setting (simlauncher.nn.encoder)."""
     record = {"started_utc": utc_now(), "env_step": env_step, **machine_info()}
-    with open(out / MACHINE_LOG, "a") as f:
-        f.write(json.dumps(record) + "\n")
+    path = out / MACHINE_LOG
+    # A start killed mid-write leaves a line without its newline: begin a fresh line so this record stays whole.
+    torn = path.is_file() and path.stat().st_size > 0 and not path.read_bytes().endswith(b"\n")
+    with open(path, "a") as f:
+        f.write(("\n" if torn else "") + json.dumps(record) + "\n")
+
+
+def read_machine_log(out: Path) -> list[dict]:
+    """Every start recorded in ``out/machines.jsonl``, oldest first; [] for a run that predates the log. A line
+    that does not parse (a start killed mid-write) is skipped rather than hiding the others."""
+    path = Path(out) / MACHINE_LOG
+    if not path.is_file():
+        return []
+    starts = []
+    for line in path.read_text().splitlines():
+        try:
+            starts.append(json.loads(line))
+        except json.JSONDecodeError:
+            continue
+    return starts
 
 
 def run_training(cfg: TrainConfig, env_factory: Callable[[int], object] | None = None) -> TrainResults:

@@ -14,7 +14,8 @@ from simlauncher.nn.encoder import EncoderConfig, ImageEncoder
 from simlauncher.nn.heads import BCHead
 from simlauncher.rl.bc_io import load_bc_export, save_bc_export
 from simlauncher.rl.train_log import EpisodeLog
-from simlauncher.rl.train_loop import MissingInput, TrainConfig, load_checkpointed_run, run_training
+from simlauncher.rl.train_loop import (MACHINE_LOG, MissingInput, TrainConfig, load_checkpointed_run, log_machine,
+                                       read_machine_log, run_training)
 from simlauncher.rl import train_cli
 from simlauncher.task_spec import get_task
 
@@ -66,13 +67,22 @@ def test_simlauncher_trains_checkpoints_and_resumes(inputs, tmp_path):
     assert r2.episodes == 3
     assert r2.wall_s > r1.wall_s  # wall time adds up over the resume
     # Each start says where it ran: the first from step 0, the resume from its checkpoint at 30.
-    starts = [json.loads(line) for line in (tmp_path / "run" / "machines.jsonl").read_text().splitlines()]
+    starts = read_machine_log(tmp_path / "run")
     assert [m["env_step"] for m in starts] == [0, 30]
     assert all({"cpu", "torch_cpu_capability", "dnnl_max_cpu_isa", "started_utc"} <= set(m) for m in starts)
     loaded = load_checkpointed_run(tmp_path / "run")  # what analysis scripts (docs/results/probes) read
     assert loaded.env_step == 45 and len(loaded.buffers["online"]) == 45 and loaded.cfg.steps == 45
     with pytest.raises(FileNotFoundError, match="latest.json"):
         load_checkpointed_run(tmp_path / "nothing_here")
+
+
+def test_machine_log_reader_skips_a_torn_line_and_reads_a_missing_log_as_empty(tmp_path):
+    assert read_machine_log(tmp_path) == []
+    log_machine(tmp_path, 0)
+    with open(tmp_path / MACHINE_LOG, "a") as f:
+        f.write('{"started_utc": "2026-')  # a start killed while it wrote its line
+    log_machine(tmp_path, 500)
+    assert [m["env_step"] for m in read_machine_log(tmp_path)] == [0, 500]
 
 
 def test_missing_inputs_fail_clearly(inputs, tmp_path, capsys):

@@ -1,6 +1,8 @@
 """Copy a probe run's CSVs into docs/results and record beside them what the suites record in run.json: the
 training config (from the run's latest checkpoint), seed, the commit the run was started from, the machine, and
 the wall time its log reports (issue 9: "each run's config, seed, commit and machine are recorded beside its CSV").
+The machine is the one the run started on (its machines.jsonl, every start listed under "starts"); a run older
+than that log gets this process's machine, marked so.
 
   .venv/bin/python docs/results/probes/commit_run.py RUN_DIR DEST_PREFIX --started-at COMMIT
   # writes DEST_PREFIX.evals.csv, DEST_PREFIX.episodes.csv and DEST_PREFIX.run.json
@@ -12,7 +14,7 @@ import shutil
 from pathlib import Path
 
 from simlauncher.machine import machine_info
-from simlauncher.rl.train_loop import saved_config
+from simlauncher.rl.train_loop import read_machine_log, saved_config
 
 
 def log_summary(run_dir: Path) -> dict:
@@ -22,6 +24,15 @@ def log_summary(run_dir: Path) -> dict:
     found = {k: float(m.group(1)) for k in ("env_steps", "wall_s") if (m := re.search(rf'"{k}": ([0-9.]+)', text))}
     found["divergence_warnings"] = text.count("The simulation is unstable")
     return found
+
+
+def machine_record(run_dir: Path) -> dict:
+    """The machine of the run's first start and every start, from its machines.jsonl; where the run predates that
+    log, this process's machine (right only when the run was made here with the same DNNL_MAX_CPU_ISA)."""
+    starts = read_machine_log(run_dir)
+    if starts:
+        return {"machine": starts[0], "starts": starts}
+    return {"machine": machine_info(), "machine_source": "commit_run.py (the run has no machines.jsonl)"}
 
 
 def main() -> None:
@@ -37,7 +48,7 @@ def main() -> None:
     for name in ("evals.csv", "episodes.csv"):
         shutil.copyfile(a.run_dir / name, f"{a.dest_prefix}.{name}")
     record = {"run_dir": str(a.run_dir), "checkpoint": ck.name, "seed": config.get("seed"), "config": config,
-              "git_commit": a.started_at, "machine": machine_info(), **log_summary(a.run_dir)}
+              "git_commit": a.started_at, **machine_record(a.run_dir), **log_summary(a.run_dir)}
     Path(f"{a.dest_prefix}.run.json").write_text(json.dumps(record, indent=2, default=str) + "\n")
     print(f"wrote {a.dest_prefix}.{{evals.csv,episodes.csv,run.json}}")
 
