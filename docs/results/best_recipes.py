@@ -66,13 +66,13 @@ RECIPES = {
          "SimLauncher with the frozen distilled actor": (
              "probes/dex_selection/sl_dex_nomargin.evals.csv",
              *(f"{_DEX}/sl_dex_nomargin{s}.evals.csv" for s in ("_s1", "_s2"))),
-         # seed 2 of IBRL and seed 1 of RLPD on these (AVX-512-built) inputs: thirty-second round
+         # seed 2 of IBRL and seeds 1-2 of RLPD on these (AVX-512-built) inputs: thirty-second and thirty-third rounds
          "IBRL": ("probes/dex_selection/ibrl_dex_margin002.evals.csv", "probes/dex_selection/ibrl_dex_margin002_s1.evals.csv",
                   "probes/dex_selection/round32_ibrl_dex_margin002_s2_avx512.evals.csv"),
          "RLPD": ("probes/dex_selection/rlpd_dex.evals.csv", "probes/dex_selection/round32_rlpd_dex_s1_avx512.evals.csv",
-                  "probes/dex_selection/rlpd_dex_s2.evals.csv")},
-        "inputs built with AVX-512 convolution kernels (repeat with DNNL_MAX_CPU_ISA=AVX512_CORE; thirty-second round, "
-        "which also ran IBRL seed 2 and RLPD seed 1 on them); RLPD seed 2 ran on the AVX2 rebuild (twenty-third round)"),
+                  "probes/dex_selection/round33_rlpd_dex_s2_avx512.evals.csv")},
+        "inputs built with AVX-512 convolution kernels (repeat with DNNL_MAX_CPU_ISA=AVX512_CORE; the thirty-second "
+        "round ran IBRL seed 2 and RLPD seed 1 on them, the thirty-third RLPD seed 2)"),
     # The same recipe and baselines on the inputs rebuilt with AVX2 convolution kernels (twenty-third round on).
     "dex_grasp, rebuilt inputs": Recipe(
         "actor_residual_scale=0.05 actor_update_after=1000",
