@@ -53,7 +53,10 @@ RECIPES = {
     "pick_insert": Recipe(
         "proposal_margin=0.02 gripper_cql_weight=0.5, BC on latency-1 twin demos", "nineteenth to twenty-first rounds",
         90.0,
-        {"SimLauncher": tuple(f"{_INS}/sl_slot_margin002_gcql05{s}.evals.csv" for s in ("", "_s1", "_s2")),
+        # seed 0: the uninterrupted run (twenty-ninth and thirty-third rounds repeat it row for row); the twentieth
+        # round's own CSV was resumed from its 12 500 checkpoint and differs from there (90 against 85 % at 15 000)
+        {"SimLauncher": (f"{_INS}/round29_sl_slot_margin002_gcql05_rerun.evals.csv",
+                         *(f"{_INS}/sl_slot_margin002_gcql05{s}.evals.csv" for s in ("_s1", "_s2"))),
          "SimLauncher without the gripper penalty": tuple(f"{_INS}/sl_slot_margin002{s}.evals.csv"
                                                           for s in ("", "_s1", "_s2")),
          "IBRL": tuple(f"{_INS}/ibrl_slot_margin002{s}.evals.csv" for s in ("", "_s1", "_s2")),
