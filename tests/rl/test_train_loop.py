@@ -1,5 +1,4 @@
 """In-process training loop on the real sim env: demo bags in, CSV/PNG out, checkpoint and resume."""
-import json
 import os
 
 os.environ.setdefault("MUJOCO_GL", "egl")
