@@ -1,24 +1,26 @@
 # The best recipe per task (docs/results.md "Where each task stands"), as one resumable suite: SimLauncher, IBRL and
-# RLPD on all three tasks, pick_place's three ablations and Takeaway 2 (RLPD with 100 or 20 twin demos, and its
-# control with 20 scripted-expert demos in `real`), 3 seeds each, 15 000 env steps, evaluation trials every 1000
-# steps, `real` profile. Every run's TrainConfig is the one the probe scripts gave the run of the same method and
-# seed in the results tables (docs/results/probes/place_round22.sh, takeaway2_round34.sh, dex_round17.sh /
-# dex_round23.sh, insert_round20.sh); inputs the method does not read (RLPD's D_sim, IBRL's D_sim) are left out,
+# RLPD on all three tasks, pick_place's three ablations, Takeaway 2 (RLPD with 100 or 20 twin demos, and its
+# control with 20 scripted-expert demos in `real`) and Takeaway 3 (SimLauncher with a hybrid D_sim), 3 seeds each,
+# 15 000 env steps, evaluation trials every 1000 steps, `real` profile. Every run's TrainConfig is the one the probe
+# scripts gave the run of the same method and seed in the results tables (docs/results/probes/place_round22.sh,
+# takeaway2_round34.sh, takeaway3_round35.sh, dex_round17.sh / dex_round23.sh, insert_round20.sh); inputs the method
+# does not read (RLPD's D_sim, IBRL's D_sim) are left out,
 # which changes nothing (simlauncher/rl/train_loop.py loads only the buffers in the method's mix).
 #
 # Inputs first (each script resumes; the wall times are this 2-core machine's, docs/results.md):
 #   docs/results/probes/place_round22.sh inputs bc dreal headbc        # pick_place, about 15 min
 #   docs/results/probes/takeaway2_round34.sh expreal                    # ... Takeaway 2's control demos, about 2 min
+#   docs/results/probes/takeaway3_round35.sh hybrid                     # ... Takeaway 3's hybrid D_sim, about 25 min
 #   docs/results/probes/dex_inputs.sh state demos bc_0 bc_1 bc_2 bc_3   # dex_grasp: D_sim, human demos, 4 BC seeds
 #   NO_RL=1 docs/results/probes/dex_round16.sh                          # ... the launch selection, D_real, IBRL's head
 #   docs/results/probes/insert_round19.sh dlat bclat_0 bclat_1          # pick_insert: latency-1 demos and 2 BC seeds
 #   docs/results/probes/insert_inputs.sh human                          # ... the 20 stand-in human demos
 #   docs/results/probes/insert_round20.sh launch                        # ... the launch selection, D_real, IBRL's head
 # then
-#   simlauncher experiment configs/experiments/best_recipes.yaml [--only pick_place]   # 45 runs, 2 at a time
+#   simlauncher experiment configs/experiments/best_recipes.yaml [--only pick_place]   # 48 runs, 2 at a time
 # The BC-alone rows come from `simlauncher pretrain eval` (the same scripts' evalbc stages), not from this suite.
 name: best_recipes
-description: The best recipe per task, 3 seeds, 15 000 env steps; SimLauncher / IBRL / RLPD, pick_place's ablations and Takeaway 2.
+description: The best recipe per task, 3 seeds, 15 000 env steps; SimLauncher / IBRL / RLPD, pick_place's ablations and Takeaways 2 and 3.
 out_dir: runs/experiments/best_recipes
 results_dir: docs/results/best_recipes_suite
 workers: 2
@@ -43,6 +45,7 @@ tasks:
     human_demos: runs/exp/pick_place/human0
     sim_demos_20: runs/exp/pick_place/dsim/ep_0000[01][0-9]   # Takeaway 2: D_sim's first 20 (episode ids 0-19)
     expert_real_demos: runs/exp/pick_place/expert_real0       # Takeaway 2's control: 20 scripted-expert demos in `real`
+    sim_demos_hybrid: runs/exp/pick_place/dsim_hybrid         # Takeaway 3: 100 training episodes of the SAC state policy
   pick_insert:          # nineteenth / twentieth rounds: BC on latency-1 twin demos at 128², selection candidate 0
     sim_bc: runs/exp/pick_insert/bc_slotlat128_s0/bc_policy.rec
     human_bc: runs/exp/pick_insert_sel19/bc_human.rec
@@ -89,6 +92,13 @@ groups:
     inputs: {real_demos: expert_real_demos}
     seeds: [0, 1, 2]
     train: {agent_overrides: {gripper_epsilon: 0.1}}
+  - name: pick_place_takeaway3   # thirty-fifth round: SimLauncher's recipe with a hybrid D_sim (failures included)
+    tasks: [pick_place]
+    methods: [simlauncher]
+    variant: hybrid
+    inputs: {sim_demos: sim_demos_hybrid}
+    seeds: [0, 1, 2]
+    train: {agent_overrides: {gripper_epsilon: 0.1, proposal_margin: 0.02}}
   - name: pick_insert
     tasks: [pick_insert]
     methods: [simlauncher, ibrl, rlpd]

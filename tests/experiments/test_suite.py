@@ -76,7 +76,7 @@ def test_committed_suites_parse():
 
 def test_best_recipes_suite_gives_each_method_its_recipe():
     runs = {r.run_id: r.config for r in load_suite("configs/experiments/best_recipes.yaml").runs}
-    assert len(runs) == 45 and all(c.steps == 15_000 and c.eval_every == 1000 for c in runs.values())
+    assert len(runs) == 48 and all(c.steps == 15_000 and c.eval_every == 1000 for c in runs.values())
     ins = {m: runs[f"pick_insert/pick_insert/{m}/seed1"] for m in ("simlauncher", "ibrl", "rlpd")}
     assert ins["simlauncher"].agent_overrides["gripper_cql_weight"] == 0.5 and ins["simlauncher"].image_size == 128
     assert "gripper_cql_weight" not in ins["ibrl"].agent_overrides  # IBRL ran with the margin only
@@ -84,6 +84,10 @@ def test_best_recipes_suite_gives_each_method_its_recipe():
     sim20 = runs["pick_place_takeaway2/pick_place/rlpd-sim20/seed2"]  # Takeaway 2: twin demos in the human demos' place
     assert sim20.real_demos == ("runs/exp/pick_place/dsim/ep_0000[01][0-9]",) and sim20.sim_demos == ()
     assert runs["pick_place_takeaway2/pick_place/rlpd-expreal/seed0"].real_demos == ("runs/exp/pick_place/expert_real0",)
+    hybrid = runs["pick_place_takeaway3/pick_place/simlauncher-hybrid/seed1"]  # Takeaway 3: only D_sim changes
+    assert hybrid.sim_demos == ("runs/exp/pick_place/dsim_hybrid",)
+    assert hybrid.agent_overrides == runs["pick_place/pick_place/simlauncher/seed1"].agent_overrides
+    assert hybrid.real_demos == runs["pick_place/pick_place/simlauncher/seed1"].real_demos
     dex = runs["dex_grasp/dex_grasp/simlauncher/seed2"]
     assert dex.agent_overrides == {"actor_residual_scale": 0.05, "actor_update_after": 1000} and dex.image_size == 64
 

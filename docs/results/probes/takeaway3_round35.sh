@@ -1,0 +1,36 @@
+#!/bin/bash
+# Thirty-fifth round (issue 9): Takeaway 3 (paper §IV: hybrid sim demos, failures included, against success-only
+# ones) on the table's pick_place SimLauncher recipe. The eighth round ran it at 3000 steps on the agent and inputs of
+# 2026-12-15; here SimLauncher gets the table's settings (the launch BC runs/bcvar/s1, its D_real sel_s1, proposal
+# margin 0.02, gripper ε 0.1, 15 000 steps, evaluations every 1000 on the 20 fixed scenes in `real`) with a hybrid
+# D_sim in place of the 100 scripted-expert successes; the table's SimLauncher runs (sl_launch_s1_margin002_seed0-2)
+# are the success-only side. Only the critic's D_sim changes: the launch BC (and so the frozen actor) is the same.
+#   docs/results/probes/takeaway3_round35.sh [stage ...]   stages:
+#     hybrid   the hybrid D_sim: today's default state policy (demo-seeded SAC, `pretrain state`, seed 0, 60 000 steps
+#              in the twin) storing 100 of its training episodes spaced uniformly over the run, failures included
+#              (runs/pre35/pp_sac_hybrid_seed0/hybrid), rendered as D_sim is (64², default camera jitter) into
+#              runs/exp/pick_place/dsim_hybrid; `simlauncher bag info` on it goes to $T/dsim_hybrid_info.txt
+#     sl_S     SimLauncher, seed S, with that D_sim (runs/probe35/sl_hybrid_seedS, log sl_hybrid_seedS.log with a
+#              DONE line at the end; in the background, one core each)
+#     plot     docs/results/probes/takeaway3/evals.png from the committed CSVs
+# Inputs: docs/results/probes/place_round22.sh inputs bc dreal (D_sim, the launch BC and its D_real).
+set -euo pipefail
+cd "$(dirname "$0")/../../.."   # the repository root
+export MUJOCO_GL=egl OMP_NUM_THREADS=1
+P=".venv/bin/python -m simlauncher.cli"; D=runs/exp/pick_place; H=runs/pre35/pp_sac_hybrid_seed0
+T=docs/results/probes/takeaway3; L=docs/results/probes/launch_selection
+for stage in "$@"; do seed=${stage##*_}; case $stage in
+  hybrid) $P pretrain state --run-dir $H --task pick_place --seed 0 --total-env-steps 60000 --hybrid-episodes 100
+          $P pretrain render $H/hybrid --out $D/dsim_hybrid --task pick_place --image-size 64 --workers 1
+          mkdir -p $T && $P bag info $D/dsim_hybrid > $T/dsim_hybrid_info.txt ;;
+  sl_*)   OUT=runs/probe35 STEPS=15000 SEED=$seed SIM=$D/dsim_hybrid BC=runs/bcvar/s1/bc_policy.rec \
+            REAL="runs/exp/pick_place_sel/sel_s1/*" nohup docs/results/probes/warm_probe_run.sh sl_hybrid_seed$seed \
+            --agent gripper_epsilon=0.1 --agent proposal_margin=0.02 --eval-every 1000 > /dev/null 2>&1 & ;;
+  plot)   seeds() { local f=""; for s in 0 1 2; do [ -f $1_seed$s.evals.csv ] && f="$f${f:+,}$1_seed$s.evals.csv"; done; echo "$f"; }
+          .venv/bin/python docs/results/probes/plot_probe_evals.py \
+            "SimLauncher, success-only D_sim (100 expert demos)=$(seeds $L/sl_launch_s1_margin002)" \
+            "SimLauncher, hybrid D_sim (100 SAC training episodes)=$(seeds $T/sl_hybrid)" \
+            --title "pick_place, Takeaway 3 (thirty-fifth round): SimLauncher's D_sim with or without failures" \
+            --out $T/evals.png ;;
+  *) echo "unknown stage $stage (hybrid, sl_S, plot)" >&2; exit 2 ;;
+esac; done
