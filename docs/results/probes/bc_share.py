@@ -4,7 +4,11 @@
         docs/results/reduced_cpu_takeaway3/success_only/pick_place/simlauncher \\
         docs/results/reduced_cpu_takeaway3/success_only_300/pick_place/simlauncher-expert300
 
-Each argument is a method directory with ``seed*/episodes.csv`` (the suite's committed CSVs). ``bc_frac`` is the
+    python3 docs/results/probes/bc_share.py docs/results/probes/launch_selection/sl_launch_s1_margin002 \\
+        docs/results/probes/takeaway3/sl_hybrid
+
+Each argument is a method directory with ``seed*/episodes.csv`` (the suite's committed CSVs) or the common prefix of
+probe runs committed as ``PREFIX_seedS.episodes.csv`` (``commit_run.py``). ``bc_frac`` is the
 per-episode share of steps where the action proposal chose BC's action; it is weighted by episode length here.
 """
 import csv
@@ -21,7 +25,11 @@ def seed_stats(episodes_csv: Path) -> tuple[float, float]:
 
 if __name__ == "__main__":
     for method_dir in map(Path, sys.argv[1:]):
-        stats = [seed_stats(p) for p in sorted(method_dir.glob("seed*/episodes.csv"))]
+        files = sorted(method_dir.glob("seed*/episodes.csv")) or sorted(
+            method_dir.parent.glob(f"{method_dir.name}_seed*.episodes.csv"))
+        if not files:
+            sys.exit(f"{method_dir}: no seed*/episodes.csv under it and no {method_dir.name}_seed*.episodes.csv beside it")
+        stats = [seed_stats(p) for p in files]
         shares, successes = zip(*stats)
         print(f"{method_dir}: BC share per seed {' / '.join(f'{x:.2f}' for x in shares)} "
               f"(mean {sum(shares) / len(shares):.2f}); success over all training episodes "
