@@ -4,7 +4,8 @@
 # 2026-12-15; here SimLauncher gets the table's settings (the launch BC runs/bcvar/s1, its D_real sel_s1, proposal
 # margin 0.02, gripper ε 0.1, 15 000 steps, evaluations every 1000 on the 20 fixed scenes in `real`) with a hybrid
 # D_sim in place of the 100 scripted-expert successes; the table's SimLauncher runs (sl_launch_s1_margin002_seed0-2)
-# are the success-only side. Only the critic's D_sim changes: the launch BC (and so the frozen actor) is the same.
+# are the success-only side. Only D_sim changes: the launch BC is the same, and the frozen actor is distilled from it
+# on the demo states (D_sim's and D_real's), so it is fitted on the hybrid set's states too.
 #   docs/results/probes/takeaway3_round35.sh [stage ...]   stages:
 #     hybrid   the hybrid D_sim: today's default state policy (demo-seeded SAC, `pretrain state`, seed 0, 60 000 steps
 #              in the twin) storing 100 of its training episodes spaced uniformly over the run, failures included
@@ -12,6 +13,10 @@
 #              runs/exp/pick_place/dsim_hybrid; `simlauncher bag info` on it goes to $T/dsim_hybrid_info.txt
 #     sl_S     SimLauncher, seed S, with that D_sim (runs/probe35/sl_hybrid_seedS, log sl_hybrid_seedS.log with a
 #              DONE line at the end; in the background, one core each)
+#     warm     what the warm start alone gives each D_sim: 1-step runs of seed 0 with the success-only and the hybrid
+#              D_sim (runs/probe35/warm_{dsim,hybrid}_seed0; their step-0 evaluation repeats the full runs'), then
+#              their agents evaluated with the proposal margin at -100 (the frozen actor alone), 0.02 (the recipe)
+#              and 100 (the BC alone) on the 20 fixed scenes: $T/round35_warmstart_margins.json
 #     plot     docs/results/probes/takeaway3/evals.png from the committed CSVs
 # Inputs: docs/results/probes/place_round22.sh inputs bc dreal (D_sim, the launch BC and its D_real).
 set -euo pipefail
@@ -26,11 +31,16 @@ for stage in "$@"; do seed=${stage##*_}; case $stage in
   sl_*)   OUT=runs/probe35 STEPS=15000 SEED=$seed SIM=$D/dsim_hybrid BC=runs/bcvar/s1/bc_policy.rec \
             REAL="runs/exp/pick_place_sel/sel_s1/*" nohup docs/results/probes/warm_probe_run.sh sl_hybrid_seed$seed \
             --agent gripper_epsilon=0.1 --agent proposal_margin=0.02 --eval-every 1000 > /dev/null 2>&1 & ;;
+  warm)   for d in dsim dsim_hybrid; do OUT=runs/probe35 STEPS=1 SEED=0 SIM=$D/$d BC=runs/bcvar/s1/bc_policy.rec \
+            REAL="runs/exp/pick_place_sel/sel_s1/*" docs/results/probes/warm_probe_run.sh warm_${d#dsim_}_seed0 \
+            --agent gripper_epsilon=0.1 --agent proposal_margin=0.02 --eval-every 1000; done
+          .venv/bin/python docs/results/probes/proposal_rule.py runs/probe35/warm_dsim_seed0 runs/probe35/warm_hybrid_seed0 \
+            --rules min --margins -100 0.02 100 --trials 20 --json $T/round35_warmstart_margins.json ;;
   plot)   seeds() { local f=""; for s in 0 1 2; do [ -f $1_seed$s.evals.csv ] && f="$f${f:+,}$1_seed$s.evals.csv"; done; echo "$f"; }
           .venv/bin/python docs/results/probes/plot_probe_evals.py \
             "SimLauncher, success-only D_sim (100 expert demos)=$(seeds $L/sl_launch_s1_margin002)" \
             "SimLauncher, hybrid D_sim (100 SAC training episodes)=$(seeds $T/sl_hybrid)" \
             --title "pick_place, Takeaway 3 (thirty-fifth round): SimLauncher's D_sim with or without failures" \
             --out $T/evals.png ;;
-  *) echo "unknown stage $stage (hybrid, sl_S, plot)" >&2; exit 2 ;;
+  *) echo "unknown stage $stage (hybrid, sl_S, warm, plot)" >&2; exit 2 ;;
 esac; done
