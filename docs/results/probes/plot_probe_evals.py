@@ -51,7 +51,9 @@ def main() -> None:
                    label=args.bc_label[i] if i < len(args.bc_label) else f"BC alone ({bc:.0f} %)")
     ax.set(xlabel="env steps (10 Hz)", ylabel="success %", ylim=(0, 102), title=args.title)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2)  # below: the lines fill the axes
+    # below the axes (the lines fill them); one column when two long labels side by side would overflow the figure
+    wide = max(len(label) for label in ax.get_legend_handles_labels()[1]) > 60
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=1 if wide else 2)
     fig.tight_layout()
     fig.savefig(args.out, dpi=110)
     print(f"wrote {args.out}")
