@@ -17,6 +17,9 @@
 #              D_sim (runs/probe35/warm_{dsim,hybrid}_seed0; their step-0 evaluation repeats the full runs'), then
 #              their agents evaluated with the proposal margin at -100 (the frozen actor alone), 0.02 (the recipe)
 #              and 100 (the BC alone) on the 20 fixed scenes: $T/round35_warmstart_margins.json
+#     warm_succ  the same for a D_sim of the hybrid set's 89 successes only (runs/exp/pick_place/dsim_hybrid_succ,
+#              copied from dsim_hybrid): the failures against SAC as demonstrator, at the warm start:
+#              $T/round35_warmstart_margins_hybrid_succ.json
 #     plot     docs/results/probes/takeaway3/evals.png from the committed CSVs
 # Inputs: docs/results/probes/place_round22.sh inputs bc dreal (D_sim, the launch BC and its D_real).
 set -euo pipefail
@@ -36,11 +39,18 @@ for stage in "$@"; do seed=${stage##*_}; case $stage in
             --agent gripper_epsilon=0.1 --agent proposal_margin=0.02 --eval-every 1000; done
           .venv/bin/python docs/results/probes/proposal_rule.py runs/probe35/warm_dsim_seed0 runs/probe35/warm_hybrid_seed0 \
             --rules min --margins -100 0.02 100 --trials 20 --json $T/round35_warmstart_margins.json ;;
+  warm_succ) mkdir -p $D/dsim_hybrid_succ
+          for e in $(grep 'success=True' $T/dsim_hybrid_info.txt | cut -d: -f1); do cp -rn $e $D/dsim_hybrid_succ/; done
+          OUT=runs/probe35 STEPS=1 SEED=0 SIM=$D/dsim_hybrid_succ BC=runs/bcvar/s1/bc_policy.rec \
+            REAL="runs/exp/pick_place_sel/sel_s1/*" docs/results/probes/warm_probe_run.sh warm_hybrid_succ_seed0 \
+            --agent gripper_epsilon=0.1 --agent proposal_margin=0.02 --eval-every 1000
+          .venv/bin/python docs/results/probes/proposal_rule.py runs/probe35/warm_hybrid_succ_seed0 \
+            --rules min --margins -100 0.02 100 --trials 20 --json $T/round35_warmstart_margins_hybrid_succ.json ;;
   plot)   seeds() { local f=""; for s in 0 1 2; do [ -f $1_seed$s.evals.csv ] && f="$f${f:+,}$1_seed$s.evals.csv"; done; echo "$f"; }
           .venv/bin/python docs/results/probes/plot_probe_evals.py \
             "SimLauncher, success-only D_sim (100 expert demos)=$(seeds $L/sl_launch_s1_margin002)" \
             "SimLauncher, hybrid D_sim (100 SAC training episodes)=$(seeds $T/sl_hybrid)" \
             --title "pick_place, Takeaway 3 (thirty-fifth round): SimLauncher's D_sim with or without failures" \
             --out $T/evals.png ;;
-  *) echo "unknown stage $stage (hybrid, sl_S, warm, plot)" >&2; exit 2 ;;
+  *) echo "unknown stage $stage (hybrid, sl_S, warm, warm_succ, plot)" >&2; exit 2 ;;
 esac; done
