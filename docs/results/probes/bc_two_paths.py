@@ -18,20 +18,22 @@ from dataclasses import replace
 import numpy as np
 
 from simlauncher.pretrain.evaluate import EvalConfig, eval_actor
-from simlauncher.rl.evaluation import _trial, eval_scene_seed
+from simlauncher.rl.evaluation import EVAL_SEED, _trial, eval_scene_seed
 from simlauncher.rl.train_loop import load_checkpointed_run
 
 
-def largest_action_gap(env, agent_act, export_act, seed: int) -> float:
-    """Max |a_agent − a_export| over the steps of the export's rollout on scene ``seed``."""
-    obs, _ = env.reset(seed=seed)
-    gap, done = 0.0, False
-    while not done:
+def export_trial_with_gap(env, agent_act, export_act, seed: int) -> tuple[int, int, float]:
+    """The export's trial on scene ``seed`` (success, length), and the largest |a_agent − a_export| along it: the
+    agent is asked for its action on every observation the export acts on."""
+    gap = 0.0
+
+    def act(obs):
+        nonlocal gap
         a = export_act(obs)
         gap = max(gap, float(np.abs(agent_act(obs) - a).max()))
-        obs, _, term, trunc, _ = env.step(a)
-        done = term or trunc
-    return gap
+        return a
+    success, length = _trial(env, act, seed)
+    return success, length, gap
 
 
 def main() -> None:
@@ -44,14 +46,13 @@ def main() -> None:
     args = ap.parse_args()
     run = load_checkpointed_run(args.run)
     run.agent.cfg = replace(run.agent.cfg, proposal_margin=100.0)   # the BC's action at every step
-    env = run.env_factory(12345)
+    env = run.env_factory(EVAL_SEED)
     export_act = eval_actor(EvalConfig(policy=args.bc, task=args.task, profile="real", image_size=env.image_size))
     rows = []
     for k in range(args.trials):
         seed = eval_scene_seed(k)
-        (sa, na), (sb, nb) = _trial(env, run.eval_act, seed), _trial(env, export_act, seed)
-        rows.append({"scene": k, "agent": [sa, na], "export": [sb, nb],
-                     "max_action_gap": largest_action_gap(env, run.eval_act, export_act, seed)})
+        (sa, na), (sb, nb, gap) = _trial(env, run.eval_act, seed), export_trial_with_gap(env, run.eval_act, export_act, seed)
+        rows.append({"scene": k, "agent": [sa, na], "export": [sb, nb], "max_action_gap": gap})
         print(f"scene {k}: agent {'success' if sa else 'failure'} in {na}, export {'success' if sb else 'failure'} "
               f"in {nb}, largest action gap {rows[-1]['max_action_gap']:.1e}", flush=True)
     print(f"agent {sum(r['agent'][0] for r in rows)}/{args.trials}, export {sum(r['export'][0] for r in rows)}/"
