@@ -27,25 +27,25 @@ cd "$(dirname "$0")/../../.."   # the repository root
 export MUJOCO_GL=egl OMP_NUM_THREADS=1
 P=".venv/bin/python -m simlauncher.cli"; D=runs/exp/pick_place; H=runs/pre35/pp_sac_hybrid_seed0
 T=docs/results/probes/takeaway3; L=docs/results/probes/launch_selection
+sl() {   # NAME SIM STEPS: the table's SimLauncher recipe (place_round22.sh sl_S) with D_sim SIM, in runs/probe35
+  OUT=runs/probe35 STEPS=$3 SEED=${SEED:-0} SIM=$2 BC=runs/bcvar/s1/bc_policy.rec REAL="runs/exp/pick_place_sel/sel_s1/*" \
+    docs/results/probes/warm_probe_run.sh "$1" --agent gripper_epsilon=0.1 --agent proposal_margin=0.02 --eval-every 1000
+}
+margins() {   # JSON RUN...: each run's agent as the frozen actor alone (-100), the recipe (0.02) and the BC alone (100)
+  local out=$1; shift
+  .venv/bin/python docs/results/probes/proposal_rule.py "$@" --rules min --margins -100 0.02 100 --trials 20 --json "$out"
+}
 for stage in "$@"; do seed=${stage##*_}; case $stage in
   hybrid) $P pretrain state --run-dir $H --task pick_place --seed 0 --total-env-steps 60000 --hybrid-episodes 100
           $P pretrain render $H/hybrid --out $D/dsim_hybrid --task pick_place --image-size 64 --workers 1
           mkdir -p $T && $P bag info $D/dsim_hybrid > $T/dsim_hybrid_info.txt ;;
-  sl_*)   OUT=runs/probe35 STEPS=15000 SEED=$seed SIM=$D/dsim_hybrid BC=runs/bcvar/s1/bc_policy.rec \
-            REAL="runs/exp/pick_place_sel/sel_s1/*" nohup docs/results/probes/warm_probe_run.sh sl_hybrid_seed$seed \
-            --agent gripper_epsilon=0.1 --agent proposal_margin=0.02 --eval-every 1000 > /dev/null 2>&1 & ;;
-  warm)   for d in dsim dsim_hybrid; do OUT=runs/probe35 STEPS=1 SEED=0 SIM=$D/$d BC=runs/bcvar/s1/bc_policy.rec \
-            REAL="runs/exp/pick_place_sel/sel_s1/*" docs/results/probes/warm_probe_run.sh warm_${d#dsim_}_seed0 \
-            --agent gripper_epsilon=0.1 --agent proposal_margin=0.02 --eval-every 1000; done
-          .venv/bin/python docs/results/probes/proposal_rule.py runs/probe35/warm_dsim_seed0 runs/probe35/warm_hybrid_seed0 \
-            --rules min --margins -100 0.02 100 --trials 20 --json $T/round35_warmstart_margins.json ;;
+  sl_*)   (trap '' HUP; SEED=$seed sl sl_hybrid_seed$seed $D/dsim_hybrid 15000) > /dev/null 2>&1 & ;;   # as nohup
+  warm)   sl warm_dsim_seed0 $D/dsim 1; sl warm_hybrid_seed0 $D/dsim_hybrid 1
+          margins $T/round35_warmstart_margins.json runs/probe35/warm_dsim_seed0 runs/probe35/warm_hybrid_seed0 ;;
   warm_succ) mkdir -p $D/dsim_hybrid_succ
           for e in $(grep 'success=True' $T/dsim_hybrid_info.txt | cut -d: -f1); do cp -rn $e $D/dsim_hybrid_succ/; done
-          OUT=runs/probe35 STEPS=1 SEED=0 SIM=$D/dsim_hybrid_succ BC=runs/bcvar/s1/bc_policy.rec \
-            REAL="runs/exp/pick_place_sel/sel_s1/*" docs/results/probes/warm_probe_run.sh warm_hybrid_succ_seed0 \
-            --agent gripper_epsilon=0.1 --agent proposal_margin=0.02 --eval-every 1000
-          .venv/bin/python docs/results/probes/proposal_rule.py runs/probe35/warm_hybrid_succ_seed0 \
-            --rules min --margins -100 0.02 100 --trials 20 --json $T/round35_warmstart_margins_hybrid_succ.json ;;
+          sl warm_hybrid_succ_seed0 $D/dsim_hybrid_succ 1
+          margins $T/round35_warmstart_margins_hybrid_succ.json runs/probe35/warm_hybrid_succ_seed0 ;;
   plot)   seeds() { local f=""; for s in 0 1 2; do [ -f $1_seed$s.evals.csv ] && f="$f${f:+,}$1_seed$s.evals.csv"; done; echo "$f"; }
           .venv/bin/python docs/results/probes/plot_probe_evals.py \
             "SimLauncher, success-only D_sim (100 expert demos)=$(seeds $L/sl_launch_s1_margin002)" \
