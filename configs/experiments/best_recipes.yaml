@@ -4,8 +4,8 @@
 # 15 000 env steps, evaluation trials every 1000 steps, `real` profile. Every run's TrainConfig is the one the probe
 # scripts gave the run of the same method and seed in the results tables (docs/results/probes/place_round22.sh,
 # takeaway2_round34.sh, takeaway3_round35.sh, dex_round17.sh / dex_round23.sh, insert_round20.sh); inputs the method
-# does not read (RLPD's D_sim, IBRL's D_sim) are left out,
-# which changes nothing (simlauncher/rl/train_loop.py loads only the buffers in the method's mix).
+# does not read (RLPD's D_sim, IBRL's D_sim) are left out, which changes nothing (simlauncher/rl/train_loop.py loads
+# only the buffers in the method's mix).
 #
 # Inputs first (each script resumes; the wall times are this 2-core machine's, docs/results.md):
 #   docs/results/probes/place_round22.sh inputs bc dreal headbc        # pick_place, about 15 min
