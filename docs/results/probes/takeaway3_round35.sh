@@ -1,5 +1,5 @@
 #!/bin/bash
-# Thirty-fifth round (issue 9): Takeaway 3 (paper §IV: hybrid sim demos, failures included, against success-only
+# Thirty-fifth and thirty-sixth rounds (issue 9): Takeaway 3 (paper §IV: hybrid sim demos, failures included, against success-only
 # ones) on the table's pick_place SimLauncher recipe. The eighth round ran it at 3000 steps on the agent and inputs of
 # 2026-12-15; here SimLauncher gets the table's settings (the launch BC runs/bcvar/s1, its D_real sel_s1, proposal
 # margin 0.02, gripper ε 0.1, 15 000 steps, evaluations every 1000 on the 20 fixed scenes in `real`) with a hybrid
@@ -20,12 +20,18 @@
 #     warm_succ  the same for a D_sim of the hybrid set's 89 successes only (runs/exp/pick_place/dsim_hybrid_succ,
 #              copied from dsim_hybrid): the failures against SAC as demonstrator, at the warm start:
 #              $T/round35_warmstart_margins_hybrid_succ.json
+#   Thirty-sixth round: the same with a mostly-failure hybrid set, as in the eighth round (PPO from a plain reset):
+#     hybrid_ppo  PPO (`pretrain state --algo ppo`, seed 0, 300 000 steps in the twin, the eighth round's command)
+#              storing 100 training episodes (runs/pre36/pp_ppo_hybrid_seed0/hybrid), rendered into
+#              runs/exp/pick_place/dsim_hybrid_ppo; its bag info in $T/dsim_hybrid_ppo_info.txt
+#     sl_ppo_S SimLauncher, seed S, with that D_sim (runs/probe35/sl_hybrid_ppo_seedS, in the background)
+#     warm_ppo the warm start alone with it, at the three margins: $T/round36_warmstart_margins_hybrid_ppo.json
 #     plot     docs/results/probes/takeaway3/evals.png from the committed CSVs
 # Inputs: docs/results/probes/place_round22.sh inputs bc dreal (D_sim, the launch BC and its D_real).
 set -euo pipefail
 cd "$(dirname "$0")/../../.."   # the repository root
 export MUJOCO_GL=egl OMP_NUM_THREADS=1
-P=".venv/bin/python -m simlauncher.cli"; D=runs/exp/pick_place; H=runs/pre35/pp_sac_hybrid_seed0
+P=".venv/bin/python -m simlauncher.cli"; D=runs/exp/pick_place; H=runs/pre35/pp_sac_hybrid_seed0; HP=runs/pre36/pp_ppo_hybrid_seed0
 T=docs/results/probes/takeaway3; L=docs/results/probes/launch_selection
 sl() {   # NAME SIM STEPS: the table's SimLauncher recipe (place_round22.sh sl_S) with D_sim SIM, in runs/probe35
   OUT=runs/probe35 STEPS=$3 SEED=${SEED:-0} SIM=$2 BC=runs/bcvar/s1/bc_policy.rec REAL="runs/exp/pick_place_sel/sel_s1/*" \
@@ -39,6 +45,13 @@ for stage in "$@"; do seed=${stage##*_}; case $stage in
   hybrid) $P pretrain state --run-dir $H --task pick_place --seed 0 --total-env-steps 60000 --hybrid-episodes 100
           $P pretrain render $H/hybrid --out $D/dsim_hybrid --task pick_place --image-size 64 --workers 1
           mkdir -p $T && $P bag info $D/dsim_hybrid > $T/dsim_hybrid_info.txt ;;
+  hybrid_ppo) $P pretrain state --algo ppo --run-dir $HP --task pick_place --seed 0 --total-env-steps 300000 \
+            --hybrid-episodes 100 --checkpoint-every 10
+          $P pretrain render $HP/hybrid --out $D/dsim_hybrid_ppo --task pick_place --image-size 64 --workers 1
+          $P bag info $D/dsim_hybrid_ppo > $T/dsim_hybrid_ppo_info.txt ;;
+  sl_ppo_*) (trap '' HUP; SEED=$seed sl sl_hybrid_ppo_seed$seed $D/dsim_hybrid_ppo 15000) > /dev/null 2>&1 & ;;
+  warm_ppo) sl warm_hybrid_ppo_seed0 $D/dsim_hybrid_ppo 1
+          margins $T/round36_warmstart_margins_hybrid_ppo.json runs/probe35/warm_hybrid_ppo_seed0 ;;
   sl_*)   (trap '' HUP; SEED=$seed sl sl_hybrid_seed$seed $D/dsim_hybrid 15000) > /dev/null 2>&1 & ;;   # as nohup
   warm)   sl warm_dsim_seed0 $D/dsim 1; sl warm_hybrid_seed0 $D/dsim_hybrid 1
           margins $T/round35_warmstart_margins.json runs/probe35/warm_dsim_seed0 runs/probe35/warm_hybrid_seed0 ;;
@@ -47,10 +60,12 @@ for stage in "$@"; do seed=${stage##*_}; case $stage in
           sl warm_hybrid_succ_seed0 $D/dsim_hybrid_succ 1
           margins $T/round35_warmstart_margins_hybrid_succ.json runs/probe35/warm_hybrid_succ_seed0 ;;
   plot)   seeds() { local f=""; for s in 0 1 2; do [ -f $1_seed$s.evals.csv ] && f="$f${f:+,}$1_seed$s.evals.csv"; done; echo "$f"; }
+          ppo=$(seeds $T/sl_hybrid_ppo)
           .venv/bin/python docs/results/probes/plot_probe_evals.py \
             "SimLauncher, success-only D_sim (100 expert demos)=$(seeds $L/sl_launch_s1_margin002)" \
             "SimLauncher, hybrid D_sim (100 SAC training episodes)=$(seeds $T/sl_hybrid)" \
-            --title "pick_place, Takeaway 3 (thirty-fifth round): SimLauncher's D_sim with or without failures" \
+            ${ppo:+"SimLauncher, hybrid D_sim (100 PPO training episodes)=$ppo"} \
+            --title "pick_place, Takeaway 3 (thirty-fifth and thirty-sixth rounds): SimLauncher's D_sim with or without failures" \
             --out $T/evals.png ;;
-  *) echo "unknown stage $stage (hybrid, sl_S, warm, warm_succ, plot)" >&2; exit 2 ;;
+  *) echo "unknown stage $stage (hybrid, sl_S, warm, warm_succ, hybrid_ppo, sl_ppo_S, warm_ppo, plot)" >&2; exit 2 ;;
 esac; done
