@@ -32,13 +32,15 @@ def run_trials(env, act: Callable[[dict], np.ndarray], trials: int, base: int = 
         raise ValueError(f"evaluation needs at least one trial, got {trials}")
     from tqdm import tqdm
 
-    results = [_trial(env, act, eval_scene_seed(k, base)) for k in tqdm(range(trials), desc=desc, disable=desc is None)]
+    results = [run_trial(env, act, eval_scene_seed(k, base)) for k in tqdm(range(trials), desc=desc, disable=desc is None)]
     successes = sum(s for s, _ in results)
     return {"trials": trials, "successes": successes, "success_rate": successes / trials,
             "mean_length": float(np.mean([n for _, n in results]))}
 
 
-def _trial(env, act, seed: int) -> tuple[int, int]:
+def run_trial(env, act: Callable[[dict], np.ndarray], seed: int) -> tuple[int, int]:
+    """One episode of ``act`` from ``env.reset(seed=seed)`` to its end; returns (success 0/1, length in steps).
+    Success is the env's ``info["success"]``, or termination where the env does not report it."""
     obs, _ = env.reset(seed=seed)
     n, done, info, term = 0, False, {}, False
     while not done:

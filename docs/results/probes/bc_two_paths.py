@@ -18,7 +18,7 @@ from dataclasses import replace
 import numpy as np
 
 from simlauncher.pretrain.evaluate import EvalConfig, eval_actor
-from simlauncher.rl.evaluation import EVAL_SEED, _trial, eval_scene_seed
+from simlauncher.rl.evaluation import EVAL_SEED, eval_scene_seed, run_trial
 from simlauncher.rl.train_loop import load_checkpointed_run
 
 
@@ -32,7 +32,7 @@ def export_trial_with_gap(env, agent_act, export_act, seed: int) -> tuple[int, i
         a = export_act(obs)
         gap = max(gap, float(np.abs(agent_act(obs) - a).max()))
         return a
-    success, length = _trial(env, act, seed)
+    success, length = run_trial(env, act, seed)
     return success, length, gap
 
 
@@ -51,7 +51,7 @@ def main() -> None:
     rows = []
     for k in range(args.trials):
         seed = eval_scene_seed(k)
-        (sa, na), (sb, nb, gap) = _trial(env, run.eval_act, seed), export_trial_with_gap(env, run.eval_act, export_act, seed)
+        (sa, na), (sb, nb, gap) = run_trial(env, run.eval_act, seed), export_trial_with_gap(env, run.eval_act, export_act, seed)
         rows.append({"scene": k, "agent": [sa, na], "export": [sb, nb], "max_action_gap": gap})
         print(f"scene {k}: agent {'success' if sa else 'failure'} in {na}, export {'success' if sb else 'failure'} "
               f"in {nb}, largest action gap {rows[-1]['max_action_gap']:.1e}", flush=True)
