@@ -1,6 +1,6 @@
 #!/bin/bash
-# Thirty-fifth and thirty-sixth rounds (issue 9): Takeaway 3 (paper §IV: hybrid sim demos, failures included, against success-only
-# ones) on the table's pick_place SimLauncher recipe. The eighth round ran it at 3000 steps on the agent and inputs of
+# Thirty-fifth and thirty-sixth rounds (issue 9): Takeaway 3 (paper §IV: hybrid sim demos, failures included, against
+# success-only ones) on the table's pick_place SimLauncher recipe. The eighth round ran it at 3000 steps on the agent and inputs of
 # 2026-12-15; here SimLauncher gets the table's settings (the launch BC runs/bcvar/s1, its D_real sel_s1, proposal
 # margin 0.02, gripper ε 0.1, 15 000 steps, evaluations every 1000 on the 20 fixed scenes in `real`) with a hybrid
 # D_sim in place of the 100 scripted-expert successes; the table's SimLauncher runs (sl_launch_s1_margin002_seed0-2)
@@ -15,8 +15,9 @@
 #              DONE line at the end; in the background, one core each)
 #     warm     what the warm start alone gives each D_sim: 1-step runs of seed 0 with the success-only and the hybrid
 #              D_sim (runs/probe35/warm_{dsim,hybrid}_seed0; their step-0 evaluation repeats the full runs'), then
-#              their agents evaluated with the proposal margin at -100 (the frozen actor alone), 0.02 (the recipe)
-#              and 100 (the BC alone) on the 20 fixed scenes: $T/round35_warmstart_margins.json
+#              their agents evaluated with the proposal margin at -100 (the RL action alone: the frozen actor's
+#              motion and the gripper critic's command), 0.02 (the recipe) and 100 (the BC alone) on the 20 fixed
+#              scenes: $T/round35_warmstart_margins.json
 #     warm_succ  the same for a D_sim of the hybrid set's 89 successes only (runs/exp/pick_place/dsim_hybrid_succ,
 #              copied from dsim_hybrid): the failures against SAC as demonstrator, at the warm start:
 #              $T/round35_warmstart_margins_hybrid_succ.json
@@ -26,6 +27,12 @@
 #              runs/exp/pick_place/dsim_hybrid_ppo; its bag info in $T/dsim_hybrid_ppo_info.txt
 #     sl_ppo_S SimLauncher, seed S, with that D_sim (runs/probe35/sl_hybrid_ppo_seedS, in the background)
 #     warm_ppo the warm start alone with it, at the three margins: $T/round36_warmstart_margins_hybrid_ppo.json
+#     cross    the warm starts' parts crossed (proposal_rule.py --parts-from): the hybrid and success-only-SAC agents
+#              with the expert-D_sim agent's actor, gripper critic or continuous critics, and the expert-D_sim agent
+#              with their actors, at the three margins: $T/round36_cross_{actor,grip,critic}_expert.json,
+#              $T/round36_cross_actor_hybrid{,_succ}.json (needs warm and warm_succ)
+#     warm_stages  where the three warm starts' evaluation trials (the recipe, margin 0.02) fail, early closes
+#              included (failure_stages.py): $T/round36_warm_failure_stages.json
 #     plot     docs/results/probes/takeaway3/evals.png from the committed CSVs
 # Inputs: docs/results/probes/place_round22.sh inputs bc dreal (D_sim, the launch BC and its D_real).
 set -euo pipefail
@@ -37,7 +44,8 @@ sl() {   # NAME SIM STEPS: the table's SimLauncher recipe (place_round22.sh sl_S
   OUT=runs/probe35 STEPS=$3 SEED=${SEED:-0} SIM=$2 BC=runs/bcvar/s1/bc_policy.rec REAL="runs/exp/pick_place_sel/sel_s1/*" \
     docs/results/probes/warm_probe_run.sh "$1" --agent gripper_epsilon=0.1 --agent proposal_margin=0.02 --eval-every 1000
 }
-margins() {   # JSON RUN...: each run's agent as the frozen actor alone (-100), the recipe (0.02) and the BC alone (100)
+margins() {   # JSON RUN... [proposal_rule.py options]: each run's agent as the RL action alone (-100), the recipe
+              # (0.02) and the BC alone (100)
   local out=$1; shift
   .venv/bin/python docs/results/probes/proposal_rule.py "$@" --rules min --margins -100 0.02 100 --trials 20 --json "$out"
 }
@@ -52,6 +60,15 @@ for stage in "$@"; do seed=${stage##*_}; case $stage in
   sl_ppo_*) (trap '' HUP; SEED=$seed sl sl_hybrid_ppo_seed$seed $D/dsim_hybrid_ppo 15000) > /dev/null 2>&1 & ;;
   warm_ppo) sl warm_hybrid_ppo_seed0 $D/dsim_hybrid_ppo 1
           margins $T/round36_warmstart_margins_hybrid_ppo.json runs/probe35/warm_hybrid_ppo_seed0 ;;
+  cross)  W=runs/probe35
+          for part in actor grip critic; do
+            margins $T/round36_cross_${part}_expert.json $W/warm_hybrid_seed0 $W/warm_hybrid_succ_seed0 \
+              --parts-from $W/warm_dsim_seed0 --parts $part
+          done
+          margins $T/round36_cross_actor_hybrid.json $W/warm_dsim_seed0 --parts-from $W/warm_hybrid_seed0
+          margins $T/round36_cross_actor_hybrid_succ.json $W/warm_dsim_seed0 --parts-from $W/warm_hybrid_succ_seed0 ;;
+  warm_stages) .venv/bin/python docs/results/probes/failure_stages.py runs/probe35/warm_{dsim,hybrid,hybrid_succ}_seed0 \
+            --trials 20 --json $T/round36_warm_failure_stages.json ;;
   sl_*)   (trap '' HUP; SEED=$seed sl sl_hybrid_seed$seed $D/dsim_hybrid 15000) > /dev/null 2>&1 & ;;   # as nohup
   warm)   sl warm_dsim_seed0 $D/dsim 1; sl warm_hybrid_seed0 $D/dsim_hybrid 1
           margins $T/round35_warmstart_margins.json runs/probe35/warm_dsim_seed0 runs/probe35/warm_hybrid_seed0 ;;
@@ -67,5 +84,5 @@ for stage in "$@"; do seed=${stage##*_}; case $stage in
             ${ppo:+"SimLauncher, hybrid D_sim (100 PPO training episodes)=$ppo"} \
             --title "pick_place, Takeaway 3 (thirty-fifth and thirty-sixth rounds): SimLauncher's D_sim with or without failures" \
             --out $T/evals.png ;;
-  *) echo "unknown stage $stage (hybrid, sl_S, warm, warm_succ, hybrid_ppo, sl_ppo_S, warm_ppo, plot)" >&2; exit 2 ;;
+  *) echo "unknown stage $stage (hybrid, sl_S, warm, warm_succ, hybrid_ppo, sl_ppo_S, warm_ppo, cross, warm_stages, plot)" >&2; exit 2 ;;
 esac; done
