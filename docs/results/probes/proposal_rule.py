@@ -2,15 +2,16 @@
 seventh and thirteenth rounds.
 
     MUJOCO_GL=egl .venv/bin/python docs/results/probes/proposal_rule.py RUN [RUN ...] [--rules min min_advantage]
-        [--margins 0 0.02] [--trials 20] [--scene-base 12345] [--actor-from RUN] [--json F]
+        [--margins 0 0.02] [--trials 20] [--scene-base 12345] [--parts-from RUN [--parts actor critic grip]] [--json F]
 
 Loads each run's latest checkpoint and runs its evaluation trials (deterministic acting, proposal argmax) once per
 rule and margin, changing nothing but ``AgentConfig.proposal_q`` and ``proposal_margin`` — the weights are the
 checkpoint's. ``--scene-base`` picks
 the scenes (``simlauncher.rl.evaluation.eval_scene_seed``): 12345 are the runs' own evaluation scenes; another base
-gives scenes no run was evaluated on. ``--actor-from`` puts another run's actor (its latest checkpoint's weights) in
-each run's agent, keeping that agent's critics: with a frozen distilled actor the two parts of a warm start can be
-crossed (thirty-sixth round). Prints successes per run and rule.
+gives scenes no run was evaluated on. ``--parts-from`` puts the named parts of another run's agent (its latest
+checkpoint's weights: the actor, the continuous critics, the gripper critic) in each run's agent, which keeps the rest:
+with a frozen distilled actor the parts of two warm starts can be crossed (thirty-sixth round). Prints successes per
+run and rule.
 """
 from __future__ import annotations
 
@@ -29,22 +30,25 @@ def main() -> None:
     ap.add_argument("--margins", nargs="+", type=float, default=[0.0], help="proposal_margin values to compare")
     ap.add_argument("--trials", type=int, default=20, help="evaluation trials per run and rule")
     ap.add_argument("--scene-base", type=int, default=12345, help="base seed of the scenes (12345: the runs' own)")
-    ap.add_argument("--actor-from", help="a run whose actor replaces each run's own (the critics stay the run's)")
+    ap.add_argument("--parts-from", help="a run whose --parts replace each run's own")
+    ap.add_argument("--parts", nargs="+", choices=["actor", "critic", "grip"], default=["actor"],
+                    help="which of the agent's networks --parts-from gives (default: the actor)")
     ap.add_argument("--json", help="write the results to this file")
     args = ap.parse_args()
     rows = []
-    actor = load_checkpointed_run(args.actor_from).agent.actor.state_dict() if args.actor_from else None
+    donor = load_checkpointed_run(args.parts_from).agent.policy_arrays() if args.parts_from else {}
+    swapped = {k: v for k, v in donor.items() if k.split(".")[0] in args.parts}
     for path in args.runs:
         run = load_checkpointed_run(path)
-        if actor is not None:
-            run.agent.actor.load_state_dict(actor)
+        if swapped:
+            run.agent.load_policy_arrays({**run.agent.policy_arrays(), **swapped})
         env = run.env_factory(args.scene_base)
         for rule, margin in ((r, m) for r in args.rules for m in args.margins):
             run.agent.cfg = replace(run.agent.cfg, proposal_q=rule, proposal_margin=margin)
             res = run_trials(env, run.eval_act, args.trials, base=args.scene_base)
-            rows.append({"run": path, "actor_from": args.actor_from or path, "env_step": run.env_step, "rule": rule,
-                         "margin": margin,
-                         "scene_base": args.scene_base, **res})
+            rows.append({"run": path, "env_step": run.env_step, "rule": rule, "margin": margin,
+                         "scene_base": args.scene_base, **res,
+                         **({"parts_from": args.parts_from, "parts": args.parts} if swapped else {})})
             print(f"{path} @ {run.env_step}: {rule}, margin {margin}: {res['successes']}/{args.trials} "
                   f"(mean length {res['mean_length']:.1f})", flush=True)
         if hasattr(env, "close"):
