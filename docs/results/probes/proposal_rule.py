@@ -11,16 +11,30 @@ the scenes (``simlauncher.rl.evaluation.eval_scene_seed``): 12345 are the runs' 
 gives scenes no run was evaluated on. ``--parts-from`` puts the named parts of another run's agent (its latest
 checkpoint's weights: the actor, the continuous critics, the gripper critic) in each run's agent, which keeps the rest:
 with a frozen distilled actor the parts of two warm starts can be crossed (thirty-sixth round). Prints successes per
-run and rule.
+run and rule, and the share of evaluation steps that executed the BC's action (``bc_share``).
 """
 from __future__ import annotations
 
 import argparse
 import json
+from collections import Counter
 from dataclasses import replace
 
 from simlauncher.rl.evaluation import run_trials
 from simlauncher.rl.train_loop import load_checkpointed_run
+
+
+def count_sources(proposal) -> Counter:
+    """Count which action (``'rl'`` / ``'bc'``) each of ``proposal.propose``'s calls returns from now on."""
+    counts, propose = Counter(), proposal.propose
+
+    def counted(*args, **kwargs):
+        result = propose(*args, **kwargs)
+        counts[result.source] += 1
+        return result
+
+    proposal.propose = counted
+    return counts
 
 
 def main() -> None:
@@ -43,14 +57,18 @@ def main() -> None:
         if swapped:
             run.agent.load_policy_arrays({**run.agent.policy_arrays(), **swapped})
         env = run.env_factory(args.scene_base)
+        sources = count_sources(run.eval_proposal)
         for rule, margin in ((r, m) for r in args.rules for m in args.margins):
             run.agent.cfg = replace(run.agent.cfg, proposal_q=rule, proposal_margin=margin)
+            sources.clear()
             res = run_trials(env, run.eval_act, args.trials, base=args.scene_base)
+            res["bc_share"] = round(sources["bc"] / max(sum(sources.values()), 1), 4)
             rows.append({"run": path, "env_step": run.env_step, "rule": rule, "margin": margin,
                          "scene_base": args.scene_base, **res,
                          **({"parts_from": args.parts_from, "parts": args.parts} if swapped else {})})
             print(f"{path} @ {run.env_step}: {rule}, margin {margin}: {res['successes']}/{args.trials} "
-                  f"(mean length {res['mean_length']:.1f})", flush=True)
+                  f"(mean length {res['mean_length']:.1f}, the BC's action on {res['bc_share']:.0%} of the steps)",
+                  flush=True)
         if hasattr(env, "close"):
             env.close()
     if args.json:

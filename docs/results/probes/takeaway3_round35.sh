@@ -30,7 +30,8 @@
 #     cross    the warm starts' parts crossed (proposal_rule.py --parts-from): the hybrid and success-only-SAC agents
 #              with the expert-D_sim agent's actor, gripper critic or continuous critics, and the expert-D_sim agent
 #              with their actors, at the three margins: $T/round36_cross_{actor,grip,critic}_expert.json,
-#              $T/round36_cross_actor_hybrid{,_succ}.json (needs warm and warm_succ)
+#              $T/round36_cross_actor_hybrid{,_succ}.json, and the three agents uncrossed again (the share of
+#              evaluation steps that took the BC's action is new): $T/round36_warm_bc_share.json (needs warm, warm_succ)
 #     warm_stages  where the three warm starts' evaluation trials (the recipe, margin 0.02) fail, early closes
 #              included (failure_stages.py): $T/round36_warm_failure_stages.json
 #     plot     docs/results/probes/takeaway3/evals.png from the committed CSVs
@@ -61,6 +62,7 @@ for stage in "$@"; do seed=${stage##*_}; case $stage in
   warm_ppo) sl warm_hybrid_ppo_seed0 $D/dsim_hybrid_ppo 1
           margins $T/round36_warmstart_margins_hybrid_ppo.json runs/probe35/warm_hybrid_ppo_seed0 ;;
   cross)  W=runs/probe35
+          margins $T/round36_warm_bc_share.json $W/warm_{dsim,hybrid,hybrid_succ}_seed0
           for part in actor grip critic; do
             margins $T/round36_cross_${part}_expert.json $W/warm_hybrid_seed0 $W/warm_hybrid_succ_seed0 \
               --parts-from $W/warm_dsim_seed0 --parts $part
