@@ -27,11 +27,12 @@
 #              runs/exp/pick_place/dsim_hybrid_ppo; its bag info in $T/dsim_hybrid_ppo_info.txt
 #     sl_ppo_S SimLauncher, seed S, with that D_sim (runs/probe35/sl_hybrid_ppo_seedS, in the background)
 #     warm_ppo the warm start alone with it, at the three margins: $T/round36_warmstart_margins_hybrid_ppo.json
-#     cross    the warm starts' parts crossed (proposal_rule.py --parts-from): the hybrid and success-only-SAC agents
-#              with the expert-D_sim agent's actor, gripper critic or continuous critics, and the expert-D_sim agent
-#              with their actors, at the three margins: $T/round36_cross_{actor,grip,critic}_expert.json,
-#              $T/round36_cross_actor_hybrid{,_succ}.json, and the three agents uncrossed again (the share of
-#              evaluation steps that took the BC's action is new): $T/round36_warm_bc_share.json (needs warm, warm_succ)
+#     cross    the warm starts' parts crossed (proposal_rule.py --parts-from), at margins -100 and 0.02: the SAC hybrid,
+#              SAC-successes-only and PPO agents with the expert-D_sim agent's actor, gripper critic or continuous
+#              critics ($T/round36_cross_{actor,grip,critic}_expert.json), the expert-D_sim agent with their actor or
+#              gripper critic ($T/round36_cross_{actor,grip}_{hybrid,hybrid_succ,hybrid_ppo}.json), and the four
+#              uncrossed, which adds the share of evaluation steps that took the BC's action to the warm and
+#              warm_succ stages' numbers ($T/round36_warm_bc_share.json); needs warm, warm_succ and warm_ppo
 #     warm_stages  where the three warm starts' evaluation trials (the recipe, margin 0.02) fail, early closes
 #              included (failure_stages.py): $T/round36_warm_failure_stages.json
 #     plot     docs/results/probes/takeaway3/evals.png from the committed CSVs
@@ -46,9 +47,10 @@ sl() {   # NAME SIM STEPS: the table's SimLauncher recipe (place_round22.sh sl_S
     docs/results/probes/warm_probe_run.sh "$1" --agent gripper_epsilon=0.1 --agent proposal_margin=0.02 --eval-every 1000
 }
 margins() {   # JSON RUN... [proposal_rule.py options]: each run's agent as the RL action alone (-100), the recipe
-              # (0.02) and the BC alone (100)
+              # (0.02) and the BC alone (100); MARGINS: other margins
   local out=$1; shift
-  .venv/bin/python docs/results/probes/proposal_rule.py "$@" --rules min --margins -100 0.02 100 --trials 20 --json "$out"
+  .venv/bin/python docs/results/probes/proposal_rule.py "$@" --rules min --margins ${MARGINS:--100 0.02 100} --trials 20 \
+    --json "$out"
 }
 for stage in "$@"; do seed=${stage##*_}; case $stage in
   hybrid) $P pretrain state --run-dir $H --task pick_place --seed 0 --total-env-steps 60000 --hybrid-episodes 100
@@ -61,14 +63,15 @@ for stage in "$@"; do seed=${stage##*_}; case $stage in
   sl_ppo_*) (trap '' HUP; SEED=$seed sl sl_hybrid_ppo_seed$seed $D/dsim_hybrid_ppo 15000) > /dev/null 2>&1 & ;;
   warm_ppo) sl warm_hybrid_ppo_seed0 $D/dsim_hybrid_ppo 1
           margins $T/round36_warmstart_margins_hybrid_ppo.json runs/probe35/warm_hybrid_ppo_seed0 ;;
-  cross)  W=runs/probe35
-          margins $T/round36_warm_bc_share.json $W/warm_{dsim,hybrid,hybrid_succ}_seed0
+  cross)  W=runs/probe35; A="$W/warm_hybrid_seed0 $W/warm_hybrid_succ_seed0 $W/warm_hybrid_ppo_seed0"
+          MARGINS="-100 0.02" margins $T/round36_warm_bc_share.json $W/warm_dsim_seed0 $A
           for part in actor grip critic; do
-            margins $T/round36_cross_${part}_expert.json $W/warm_hybrid_seed0 $W/warm_hybrid_succ_seed0 \
-              --parts-from $W/warm_dsim_seed0 --parts $part
+            MARGINS="-100 0.02" margins $T/round36_cross_${part}_expert.json $A --parts-from $W/warm_dsim_seed0 --parts $part
           done
-          margins $T/round36_cross_actor_hybrid.json $W/warm_dsim_seed0 --parts-from $W/warm_hybrid_seed0
-          margins $T/round36_cross_actor_hybrid_succ.json $W/warm_dsim_seed0 --parts-from $W/warm_hybrid_succ_seed0 ;;
+          for d in hybrid hybrid_succ hybrid_ppo; do for part in actor grip; do
+            MARGINS="-100 0.02" margins $T/round36_cross_${part}_$d.json $W/warm_dsim_seed0 --parts-from $W/warm_${d}_seed0 \
+              --parts $part
+          done; done ;;
   warm_stages) .venv/bin/python docs/results/probes/failure_stages.py runs/probe35/warm_{dsim,hybrid,hybrid_succ}_seed0 \
             --trials 20 --json $T/round36_warm_failure_stages.json ;;
   sl_*)   (trap '' HUP; SEED=$seed sl sl_hybrid_seed$seed $D/dsim_hybrid 15000) > /dev/null 2>&1 & ;;   # as nohup
