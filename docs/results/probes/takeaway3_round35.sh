@@ -29,10 +29,11 @@
 #     warm_ppo the warm start alone with it, at the three margins: $T/round36_warmstart_margins_hybrid_ppo.json
 #     cross    the warm starts' parts crossed (proposal_rule.py --parts-from), at margins -100 and 0.02: the SAC hybrid,
 #              SAC-successes-only and PPO agents with the expert-D_sim agent's actor, gripper critic or continuous
-#              critics ($T/round36_cross_{actor,grip,critic}_expert.json), the expert-D_sim agent with their actor or
-#              gripper critic ($T/round36_cross_{actor,grip}_{hybrid,hybrid_succ,hybrid_ppo}.json), and the four
-#              uncrossed, which adds the share of evaluation steps that took the BC's action to the warm and
-#              warm_succ stages' numbers ($T/round36_warm_bc_share.json); needs warm, warm_succ and warm_ppo
+#              critics ($T/round36_cross_{actor,grip,critic}_expert.json), and the four uncrossed, which adds the
+#              share of evaluation steps that took the BC's action to the warm and warm_succ stages' numbers
+#              ($T/round36_warm_bc_share.json); needs warm, warm_succ and warm_ppo
+#     cross_into  the other way: the expert-D_sim agent with each of the other three's actor or gripper critic
+#              ($T/round36_cross_{actor,grip}_{hybrid,hybrid_succ,hybrid_ppo}.json)
 #     warm_stages  where the three warm starts' evaluation trials (the recipe, margin 0.02) fail, early closes
 #              included (failure_stages.py): $T/round36_warm_failure_stages.json
 #     plot     docs/results/probes/takeaway3/evals.png from the committed CSVs
@@ -67,7 +68,8 @@ for stage in "$@"; do seed=${stage##*_}; case $stage in
           MARGINS="-100 0.02" margins $T/round36_warm_bc_share.json $W/warm_dsim_seed0 $A
           for part in actor grip critic; do
             MARGINS="-100 0.02" margins $T/round36_cross_${part}_expert.json $A --parts-from $W/warm_dsim_seed0 --parts $part
-          done
+          done ;;
+  cross_into) W=runs/probe35
           for d in hybrid hybrid_succ hybrid_ppo; do for part in actor grip; do
             MARGINS="-100 0.02" margins $T/round36_cross_${part}_$d.json $W/warm_dsim_seed0 --parts-from $W/warm_${d}_seed0 \
               --parts $part
@@ -89,5 +91,5 @@ for stage in "$@"; do seed=${stage##*_}; case $stage in
             ${ppo:+"SimLauncher, hybrid D_sim (100 PPO training episodes)=$ppo"} \
             --title "pick_place, Takeaway 3 (thirty-fifth and thirty-sixth rounds): SimLauncher's D_sim with or without failures" \
             --out $T/evals.png ;;
-  *) echo "unknown stage $stage (hybrid, sl_S, warm, warm_succ, hybrid_ppo, sl_ppo_S, warm_ppo, cross, warm_stages, plot)" >&2; exit 2 ;;
+  *) echo "unknown stage $stage (hybrid, sl_S, warm, warm_succ, hybrid_ppo, sl_ppo_S, warm_ppo, cross, cross_into, warm_stages, plot)" >&2; exit 2 ;;
 esac; done
