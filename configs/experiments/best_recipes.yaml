@@ -10,14 +10,14 @@
 # Inputs first (each script resumes; the wall times are this 2-core machine's, docs/results.md):
 #   docs/results/probes/place_round22.sh inputs bc dreal headbc        # pick_place, about 15 min
 #   docs/results/probes/takeaway2_round34.sh expreal                    # ... Takeaway 2's control demos, about 2 min
-#   docs/results/probes/takeaway3_round35.sh hybrid                     # ... Takeaway 3's hybrid D_sim, about 25 min
+#   docs/results/probes/takeaway3_round35.sh hybrid hybrid_ppo          # ... Takeaway 3's hybrid D_sims, about 75 min
 #   docs/results/probes/dex_inputs.sh state demos bc_0 bc_1 bc_2 bc_3   # dex_grasp: D_sim, human demos, 4 BC seeds
 #   NO_RL=1 docs/results/probes/dex_round16.sh                          # ... the launch selection, D_real, IBRL's head
 #   docs/results/probes/insert_round19.sh dlat bclat_0 bclat_1          # pick_insert: latency-1 demos and 2 BC seeds
 #   docs/results/probes/insert_inputs.sh human                          # ... the 20 stand-in human demos
 #   docs/results/probes/insert_round20.sh launch                        # ... the launch selection, D_real, IBRL's head
 # then
-#   simlauncher experiment configs/experiments/best_recipes.yaml [--only pick_place]   # 48 runs, 2 at a time
+#   simlauncher experiment configs/experiments/best_recipes.yaml [--only pick_place]   # 51 runs, 2 at a time
 # The BC-alone rows come from `simlauncher pretrain eval` (the same scripts' evalbc stages), not from this suite.
 name: best_recipes
 description: The best recipe per task, 3 seeds, 15 000 env steps; SimLauncher / IBRL / RLPD, pick_place's ablations and Takeaways 2 and 3.
@@ -46,6 +46,7 @@ tasks:
     sim_demos_20: runs/exp/pick_place/dsim/ep_0000[01][0-9]   # Takeaway 2: D_sim's first 20 (episode ids 0-19)
     expert_real_demos: runs/exp/pick_place/expert_real0       # Takeaway 2's control: 20 scripted-expert demos in `real`
     sim_demos_hybrid: runs/exp/pick_place/dsim_hybrid         # Takeaway 3: 100 training episodes of the SAC state policy
+    sim_demos_hybrid_ppo: runs/exp/pick_place/dsim_hybrid_ppo # ... and of a PPO one, all 100 failures (thirty-sixth round)
   pick_insert:          # nineteenth / twentieth rounds: BC on latency-1 twin demos at 128², selection candidate 0
     sim_bc: runs/exp/pick_insert/bc_slotlat128_s0/bc_policy.rec
     human_bc: runs/exp/pick_insert_sel19/bc_human.rec
@@ -97,6 +98,13 @@ groups:
     methods: [simlauncher]
     variant: hybrid
     inputs: {sim_demos: sim_demos_hybrid}
+    seeds: [0, 1, 2]
+    train: {agent_overrides: {gripper_epsilon: 0.1, proposal_margin: 0.02}}
+  - name: pick_place_takeaway3_ppo   # thirty-sixth round: the same with a failure-only D_sim (PPO's training episodes)
+    tasks: [pick_place]
+    methods: [simlauncher]
+    variant: hybrid-ppo
+    inputs: {sim_demos: sim_demos_hybrid_ppo}
     seeds: [0, 1, 2]
     train: {agent_overrides: {gripper_epsilon: 0.1, proposal_margin: 0.02}}
   - name: pick_insert

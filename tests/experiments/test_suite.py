@@ -76,7 +76,7 @@ def test_committed_suites_parse():
 
 def test_best_recipes_suite_gives_each_method_its_recipe():
     runs = {r.run_id: r.config for r in load_suite("configs/experiments/best_recipes.yaml").runs}
-    assert len(runs) == 48 and all(c.steps == 15_000 and c.eval_every == 1000 for c in runs.values())
+    assert len(runs) == 51 and all(c.steps == 15_000 and c.eval_every == 1000 for c in runs.values())
     ins = {m: runs[f"pick_insert/pick_insert/{m}/seed1"] for m in ("simlauncher", "ibrl", "rlpd")}
     assert ins["simlauncher"].agent_overrides["gripper_cql_weight"] == 0.5 and ins["simlauncher"].image_size == 128
     assert "gripper_cql_weight" not in ins["ibrl"].agent_overrides  # IBRL ran with the margin only
@@ -88,6 +88,9 @@ def test_best_recipes_suite_gives_each_method_its_recipe():
     assert hybrid.sim_demos == ("runs/exp/pick_place/dsim_hybrid",)
     assert hybrid.agent_overrides == runs["pick_place/pick_place/simlauncher/seed1"].agent_overrides
     assert hybrid.real_demos == runs["pick_place/pick_place/simlauncher/seed1"].real_demos
+    failures = runs["pick_place_takeaway3_ppo/pick_place/simlauncher-hybrid-ppo/seed2"]  # ... with PPO's failures
+    assert failures.sim_demos == ("runs/exp/pick_place/dsim_hybrid_ppo",)
+    assert failures.agent_overrides == hybrid.agent_overrides and failures.bc == hybrid.bc
     dex = runs["dex_grasp/dex_grasp/simlauncher/seed2"]
     assert dex.agent_overrides == {"actor_residual_scale": 0.05, "actor_update_after": 1000} and dex.image_size == 64
 
