@@ -88,8 +88,8 @@ for stage in "$@"; do seed=${stage##*_}; case $stage in
           .venv/bin/python docs/results/probes/plot_probe_evals.py \
             "SimLauncher, success-only D_sim (100 expert demos)=$(seeds $L/sl_launch_s1_margin002)" \
             "SimLauncher, hybrid D_sim (100 SAC training episodes)=$(seeds $T/sl_hybrid)" \
-            ${ppo:+"SimLauncher, hybrid D_sim (100 PPO training episodes)=$ppo"} \
-            --title "pick_place, Takeaway 3 (thirty-fifth and thirty-sixth rounds): SimLauncher's D_sim with or without failures" \
+            ${ppo:+"SimLauncher, failure-only D_sim (100 PPO training episodes)=$ppo"} \
+            --title "pick_place, Takeaway 3 (rounds 35-36): SimLauncher's D_sim with or without failures" \
             --out $T/evals.png ;;
   *) echo "unknown stage $stage (hybrid, sl_S, warm, warm_succ, hybrid_ppo, sl_ppo_S, warm_ppo, cross, cross_into, warm_stages, plot)" >&2; exit 2 ;;
 esac; done
