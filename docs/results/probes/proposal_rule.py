@@ -52,6 +52,8 @@ def main() -> None:
     rows = []
     donor = load_checkpointed_run(args.parts_from).agent.policy_arrays() if args.parts_from else {}
     swapped = {k: v for k, v in donor.items() if k.split(".")[0] in args.parts}
+    if args.parts_from and not swapped:
+        ap.error(f"{args.parts_from}'s agent has none of {args.parts} (a task without a gripper has no 'grip')")
     for path in args.runs:
         run = load_checkpointed_run(path)
         if swapped:
