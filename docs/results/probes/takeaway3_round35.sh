@@ -1,7 +1,7 @@
 #!/bin/bash
 # Thirty-fifth and thirty-sixth rounds (issue 9): Takeaway 3 (paper §IV: hybrid sim demos, failures included, against
-# success-only ones) on the table's pick_place SimLauncher recipe. The eighth round ran it at 3000 steps on the agent and inputs of
-# 2026-12-15; here SimLauncher gets the table's settings (the launch BC runs/bcvar/s1, its D_real sel_s1, proposal
+# success-only ones) on the table's pick_place SimLauncher recipe. The eighth round ran it at 3000 steps on the agent
+# and inputs of 2026-12-15; here SimLauncher gets the table's settings (the launch BC runs/bcvar/s1, its D_real sel_s1, proposal
 # margin 0.02, gripper ε 0.1, 15 000 steps, evaluations every 1000 on the 20 fixed scenes in `real`) with a hybrid
 # D_sim in place of the 100 scripted-expert successes; the table's SimLauncher runs (sl_launch_s1_margin002_seed0-2)
 # are the success-only side. Only D_sim changes: the launch BC is the same, and the frozen actor is distilled from it
