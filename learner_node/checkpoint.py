@@ -56,6 +56,14 @@ def load_agent_checkpoint(root: Path) -> tuple[dict, dict]:
     return _agent_and_state(final)
 
 
+def checkpoint_state(root: Path) -> dict | None:
+    """``learner.json`` of the committed checkpoint under ``root`` (counters, config), or None when there is none."""
+    final = _committed(root)
+    if final is None or not (final / "learner.json").exists():
+        return None
+    return json.loads((final / "learner.json").read_text())
+
+
 def _committed(root: Path) -> Path | None:
     final = Path(root) / "checkpoint"
     if final.exists():

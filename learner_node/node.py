@@ -99,7 +99,7 @@ def _build_node():
             self.rejections = RejectionCounter(log=log.warning)
             log.info(f"learner: task={self.cfg.task} method={self.cfg.method} run_dir={self.cfg.run_dir}"
                      + (f" agent_overrides={self.cfg.agent_overrides}" if self.cfg.agent_overrides else "") + "; loading…")
-            self.service = LearnerService(self.cfg, log=log.info)
+            self.service = LearnerService(self.cfg, log=log.info, warn=log.warning)
             self.weights_pub = self.create_publisher(UInt8MultiArray, topics.WEIGHTS_TOPIC, qos.WEIGHTS)
             self.ack_pub = self.create_publisher(UInt8MultiArray, topics.TRANSITION_ACKS_TOPIC, qos.TRANSITIONS)
             self.pace_pub = self.create_publisher(UInt8MultiArray, topics.PACE_TOPIC, qos.STATUS)

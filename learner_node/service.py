@@ -33,16 +33,22 @@ from simlauncher.task_spec import get_task
 
 
 def load_demo_buffer(patterns, extractor: FeatureExtractor, name: str, room: int, log=print,
-                     gamma: float | None = None) -> ReplayBuffer:
+                     gamma: float | None = None, warn=None) -> ReplayBuffer:
     """Demo bags → buffer of cached features (the same reader as ``simlauncher bag``), with ``room``
-    free rows beyond the demos (D_real grows with successful online episodes)."""
+    free rows beyond the demos (D_real grows with successful online episodes). ``warn``, when given, is
+    called if any loaded episode failed (D_real is successes only; D_sim may hold failures on purpose)."""
     paths = find_bags(patterns) if patterns else []
     episodes = [read_episode_bag(p, extractor.task) for p in paths]
     total = sum(len(e.actions) for e in episodes)
     if not episodes:
         return ReplayBuffer(max(room, 1), extractor.state_dim, extractor.task.action_dim, name=name)
     buf = ReplayBuffer.from_episodes(episodes, extractor, capacity=total + room, name=name, gamma=gamma)
-    log(f"loaded {len(episodes)} episodes ({len(buf)} transitions) into D_{name} from {len(paths)} bags")
+    failed = sum(not e.success for e in episodes)
+    log(f"loaded {len(episodes)} episodes ({len(buf)} transitions) into D_{name} from {len(paths)} bags"
+        + (f", {failed} of them failed" if failed else ""))
+    if failed and warn is not None:
+        warn(f"D_{name} holds {failed} failed episodes of {len(episodes)}: D_{name} is meant to hold successes only "
+             "(a collect run keeps its failures in bags_failed/ next to bags/; point the parameter at bags/)")
     return buf
 
 
@@ -68,9 +74,9 @@ def with_warm_start(cfg: LearnerConfig, overrides: dict) -> dict:
 class LearnerService:
     """Buffers R / D_real / D_sim, the agent and the bookkeeping of one learner."""
 
-    def __init__(self, cfg: LearnerConfig, log=print):
+    def __init__(self, cfg: LearnerConfig, log=print, warn=None):
         torch.set_num_threads(1)  # one core for the learner, one for actor + sim + DDS (DESIGN.md §4)
-        self.cfg, self.log = cfg, log
+        self.cfg, self.log, self.warn = cfg, log, warn or log
         self.task = get_task(cfg.task)
         if not cfg.bc_policy:
             raise ValueError("bc_policy is required: the learner's frozen encoder comes from the BC export "
@@ -112,7 +118,8 @@ class LearnerService:
             bufs["sim"] = load_demo_buffer(c.sim_demos, self.extractor, "sim", 0, self.log, self.agent_cfg.gamma)
         if "real" in need or c.real_demos or self.mix.append_success_to_real:
             room = c.real_growth_capacity if self.mix.append_success_to_real else 0
-            bufs["real"] = load_demo_buffer(c.real_demos, self.extractor, "real", room, self.log, self.agent_cfg.gamma)
+            bufs["real"] = load_demo_buffer(c.real_demos, self.extractor, "real", room, self.log, self.agent_cfg.gamma,
+                                            warn=self.warn)
         for name in need:
             if name != "online" and len(bufs[name]) == 0 and self.agent_cfg.rl_enabled:
                 raise ValueError(f"method {c.method!r} samples {need[name]:.0%} of each minibatch from D_{name}, "

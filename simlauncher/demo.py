@@ -1,13 +1,21 @@
 """``simlauncher demo`` (``make demo``): the main job, end to end, on the simulated robot.
 
-1. Sim pre-training at a small scale (each stage skipped when its output exists, so a rerun resumes):
-   scripted-expert rollouts in the ``twin`` profile → post-rendered, camera-randomised, background-masked
-   MCAP bags (``D_sim``) → visuomotor BC → its export (frozen encoder + BC head).
-2. ``D_real``: the BC policy rolls out on the robot — the sim in its ``real`` profile behind the same
-   ROS interface as the Franka driver — through the actor's ``collect`` mode; successes are kept as bags.
-3. SimLauncher RL: sim node + mask tracker + learner + actor as four ROS 2 processes under the
-   supervisor (``configs/stacks/pick_place_sim.yaml`` with this run's paths), with progress in the log.
-4. Results: ``runs/demo/results.json`` and ``runs/demo/learning_curve.png``.
+It runs pick_place's best recipe (docs/results.md, "Where each task stands") through the four ROS 2 processes,
+at a smaller RL budget:
+
+1. ``D_sim``: scripted-expert rollouts in the ``twin`` profile → post-rendered, camera-randomised,
+   background-masked MCAP bags (100 by default: the recipe's D_sim, episode for episode).
+2. The launch BC: the shipped export ``artifacts/pick_place/launch_bc_policy.rec`` (95 % alone in ``real``;
+   artifacts/README.md has its commands), or one trained here on D_sim with ``--train-bc``.
+3. ``D_real``: the BC rolls out on the robot — the sim in its ``real`` profile behind the same ROS interface
+   as the Franka driver — through the actor's ``collect`` mode; successes are kept as bags.
+4. SimLauncher RL: sim node + mask tracker + learner + actor as four ROS 2 processes under the supervisor
+   (``configs/stacks/pick_place_sim.yaml``, the recipe's agent settings, with this run's paths and budget).
+5. Evaluation trials: the learner's final agent and the BC alone on the 20 evaluation scenes of issue 9's
+   tables, acting deterministically (``simlauncher experiment eval-learner``, ``pretrain eval``).
+6. Results: ``runs/demo/results.json`` and ``runs/demo/learning_curve.png``.
+
+Every stage is skipped when its output exists, so a rerun resumes.
 """
 from __future__ import annotations
 
@@ -31,11 +39,21 @@ def _parse(argv):
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--task", default="pick_place", help="task (the demo stacks exist for pick_place)")
     p.add_argument("--run-dir", default="runs/demo", help="where artifacts, bags, checkpoints and results go")
-    p.add_argument("--sim-demos", type=int, default=30, help="scripted-expert sim demos for D_sim (paper: hundreds)")
-    p.add_argument("--bc-steps", type=int, default=1500, help="BC gradient steps when no shipped BC export is used")
-    p.add_argument("--train-bc", action="store_true", help="train BC here even when a shipped export exists")
+    p.add_argument("--sim-demos", type=int, default=100,
+                   help="scripted-expert sim demos for D_sim (100: the recipe's D_sim; paper: hundreds)")
+    p.add_argument("--bc-export", default="",
+                   help="the launch BC export (default: artifacts/TASK/launch_bc_policy.rec, the shipped launch BC "
+                        "of the task's recipe)")
+    p.add_argument("--train-bc", action="store_true", help="train a BC on D_sim here instead of using --bc-export")
+    p.add_argument("--bc-steps", type=int, default=1500, help="BC gradient steps with --train-bc")
+    p.add_argument("--bc-seed", type=int, default=1, help="BC training seed with --train-bc (the launch BC's: 1)")
     p.add_argument("--real-rollouts", type=int, default=20, help="successful BC rollouts kept as D_real (paper: 20)")
-    p.add_argument("--rl-episodes", type=int, default=40, help="RL episodes of the SimLauncher run")
+    p.add_argument("--rl-steps", type=int, default=5000,
+                   help="env steps of the SimLauncher run (5000: the step by which every seed of the recipe had "
+                        "a 100 %% evaluation; issue 9's budget is 15000)")
+    p.add_argument("--rl-episodes", type=int, default=0, help="also stop after this many RL episodes (0: no cap)")
+    p.add_argument("--eval-trials", type=int, default=20,
+                   help="evaluation episodes for the final agent and the BC alone (0: skip)")
     p.add_argument("--image-size", type=int, default=64, help="rendered camera resolution")
     p.add_argument("--prepare-only", action="store_true", help="build the artifacts, do not start RL")
     p.add_argument("--fresh", action="store_true", help="delete run-dir first")
@@ -44,10 +62,6 @@ def _parse(argv):
 
 def _say(msg: str) -> None:
     print(f"\033[1m[demo]\033[0m {msg}", flush=True)
-
-
-def _done(path: Path) -> bool:
-    return path.exists() and any(path.iterdir()) if path.is_dir() else path.exists()
 
 
 def stage_sim_demos(a, art: Path) -> Path:
@@ -64,21 +78,37 @@ def stage_sim_demos(a, art: Path) -> Path:
 
 
 def stage_bc(a, art: Path, sim_demos: Path) -> Path:
+    """The launch BC: a copy of ``--bc-export`` under the run, or a BC trained on D_sim with ``--train-bc``."""
+    if a.train_bc:
+        return _train_bc(a, art / "bc_trained", sim_demos)
+    src = Path(a.bc_export or SHIPPED / a.task / "launch_bc_policy.rec")
     export = art / "bc" / "bc_policy.rec"
+    if not src.is_file():
+        raise SystemExit(f"BC export {src} does not exist; pass --bc-export PATH (a `pretrain bc` run's "
+                         "bc_policy.rec) or --train-bc to train one on D_sim")
+    if export.exists():
+        if export.read_bytes() != src.read_bytes():
+            # D_real and the RL run below were made with the export already here: mixing BCs would be silent
+            raise SystemExit(f"{export} is not {src} (a run dir made with another BC); use --fresh or another "
+                             "--run-dir")
+        _say(f"BC: {export} exists (= {src}), skipping")
+        return export
+    export.parent.mkdir(parents=True, exist_ok=True)
+    shutil.copy(src, export)
+    _say(f"BC: using the export {src} (artifacts/README.md has the commands that regenerate the shipped ones; "
+         "--train-bc trains one here instead)")
+    return export
+
+
+def _train_bc(a, run_dir: Path, sim_demos: Path) -> Path:
+    from simlauncher.pretrain.bc import BCConfig, train_bc
+
+    export = run_dir / "bc_policy.rec"
     if export.exists():
         _say(f"BC: {export} exists, skipping")
         return export
-    shipped = SHIPPED / a.task / "bc_policy.rec"
-    if shipped.exists() and not a.train_bc:
-        export.parent.mkdir(parents=True, exist_ok=True)
-        shutil.copy(shipped, export)
-        _say(f"BC: using the shipped export {shipped.relative_to(REPO)} (see artifacts/README.md for the command "
-             "that regenerates it; --train-bc trains one here instead)")
-        return export
-    from simlauncher.pretrain.bc import BCConfig, train_bc
-
-    _say(f"BC: training {a.bc_steps} steps on {sim_demos} (frozen later as the RL encoder)")
-    train_bc(BCConfig(task=a.task, steps=a.bc_steps), [sim_demos], export.parent)
+    _say(f"BC: training {a.bc_steps} steps (seed {a.bc_seed}) on {sim_demos} (frozen later as the RL encoder)")
+    train_bc(BCConfig(task=a.task, steps=a.bc_steps, seed=a.bc_seed), [sim_demos], run_dir)
     return export
 
 
@@ -133,46 +163,101 @@ def stage_real_demos(a, run: Path, art: Path, bc: Path) -> Path:
 
 
 def stage_rl(a, run: Path, bc: Path, sim_demos: Path, real_demos: Path) -> Path:
+    from learner_node.checkpoint import checkpoint_state
+
     out = run / "rl"
-    _say(f"RL: SimLauncher for {a.rl_episodes} episodes — sim + mask tracker + learner + actor as ROS 2 processes")
+    done = (checkpoint_state(out / "learner") or {}).get("env_steps", 0)
+    if (out / "finished.json").exists() or done >= a.rl_steps:
+        _say(f"RL: {out} has finished ({done} env steps), skipping")
+        return out
+    steps = a.rl_steps - done  # an interrupted run resumes from the learner's checkpoint for the steps left
+    _say(f"RL: SimLauncher for {steps} env steps{f' (resumed at {done})' if done else ''} — sim + mask tracker + "
+         "learner + actor as ROS 2 processes")
     stack = _stack(f"{a.task}_sim.yaml", {
         "sim": {"image_size": a.image_size},
         "learner": {"bc_policy": str(bc), "sim_demos": str(sim_demos), "real_demos": str(real_demos),
                     "run_dir": str(out / "learner")},
-        "actor": {"bc_policy": str(bc), "run_dir": str(out / "actor"), "max_episodes": a.rl_episodes},
+        "actor": {"bc_policy": str(bc), "run_dir": str(out / "actor"), "max_env_steps": steps,
+                  "max_episodes": a.rl_episodes},
     }, run / "stacks" / "rl.yaml")
     rc = _run_stack(stack)
     if rc != 0:
         raise SystemExit(f"the RL stack stopped with exit code {rc}; see the log above")
+    state = checkpoint_state(out / "learner") or {}
+    (out / "finished.json").write_text(json.dumps({"env_steps": state.get("env_steps", 0)}))
     return out
 
 
+def stage_eval(a, run: Path, bc: Path, rl: Path) -> dict:
+    """Evaluation trials on issue 9's 20 scenes: the final agent, and the launch BC alone on the same scenes."""
+    from simlauncher.experiments.learner_eval import LearnerEvalConfig, evaluate_learner
+    from simlauncher.pretrain.evaluate import EvalConfig, evaluate
+
+    res = {}
+    for name, run_eval in (
+            ("bc", lambda path: evaluate(EvalConfig(policy=str(bc), task=a.task, profile="real",
+                                                           episodes=a.eval_trials, image_size=a.image_size), path)),
+            ("agent", lambda path: evaluate_learner(LearnerEvalConfig(learner=str(rl / "learner"), trials=a.eval_trials,
+                                                                      image_size=a.image_size), path))):
+        path = run / f"eval_{name}.json"
+        if not path.exists():
+            _say(f"evaluation: {'the BC alone' if name == 'bc' else 'the final agent'}, {a.eval_trials} trials "
+                 "in the real profile")
+            run_eval(path)
+        res[name] = json.loads(path.read_text())
+    return res
+
+
 def _episodes(csv_path: Path) -> list[dict]:
-    return list(csv.DictReader(open(csv_path))) if csv_path.exists() else []
+    """The actor's episodes.csv rows, env steps made cumulative over resumed sessions (each counts from 0)."""
+    rows = list(csv.DictReader(open(csv_path))) if csv_path.exists() else []
+    offset = last = 0
+    for r in rows:
+        steps = int(r["env_steps"])
+        if steps + offset < last:  # a new actor session
+            offset = last
+        last = r["env_steps"] = steps + offset
+    return rows
 
 
-def write_results(run: Path, art: Path) -> dict:
+def write_results(run: Path, art: Path, evals: dict) -> dict:
+    """``results.json`` and ``learning_curve.png`` from the actor's CSVs and the evaluation JSONs."""
+    rl = _episodes(run / "rl" / "actor" / "episodes.csv")
+    collect = _episodes(art / "real_demos" / "episodes.csv")
+    res = {"dreal_yield": round(sum(int(r["success"]) for r in collect) / max(1, len(collect)), 3),
+           "dreal_rollouts": len(collect),
+           "rl_episodes": len(rl), "rl_env_steps": rl[-1]["env_steps"] if rl else 0,
+           "rl_training_successes": sum(int(r["success"]) for r in rl),
+           "rl_training_success_last_20": float(rl[-1]["success_rate_20"]) if rl else 0.0}
+    for name, ev in evals.items():
+        res[f"eval_{name}_success"] = ev["success_rate"]
+    _plot(run / "learning_curve.png", rl, res, evals)
+    (run / "results.json").write_text(json.dumps(res, indent=1))
+    return res
+
+
+def _plot(path: Path, rl: list[dict], res: dict, evals: dict) -> None:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    rl = _episodes(run / "rl" / "actor" / "episodes.csv")
-    collect = _episodes(art / "real_demos" / "episodes.csv")
-    bc_rate = sum(int(r["success"]) for r in collect) / max(1, len(collect))
-    res = {"bc_success_rate_real": round(bc_rate, 3), "bc_rollouts": len(collect),
-           "rl_episodes": len(rl), "rl_env_steps": int(rl[-1]["env_steps"]) if rl else 0,
-           "rl_final_success_rate_20": float(rl[-1]["success_rate_20"]) if rl else 0.0,
-           "rl_successes": sum(int(r["success"]) for r in rl)}
-    fig, ax = plt.subplots(figsize=(6, 3.5))
+    fig, ax = plt.subplots(figsize=(6.5, 3.8))
     if rl:
-        ax.plot([int(r["env_steps"]) for r in rl], [float(r["success_rate_20"]) for r in rl], label="SimLauncher (running avg, 20 ep.)")
-    ax.axhline(bc_rate, color="grey", ls="--", label=f"BC policy in real profile ({bc_rate:.0%})")
-    ax.set(xlabel="env steps (10 Hz)", ylabel="success rate", ylim=(-0.02, 1.02), title="Pick and Place, real profile")
-    ax.legend(loc="lower right", fontsize=8)
+        ax.plot([r["env_steps"] for r in rl], [float(r["success_rate_20"]) for r in rl],
+                label="training episodes (running avg of 20; proposal sampled, gripper ε)")
+    ax.axhline(res["dreal_yield"], color="grey", ls=":", label=f"BC's D_real yield ({res['dreal_yield']:.0%})")
+    if "bc" in evals:
+        ax.axhline(evals["bc"]["success_rate"], color="grey", ls="--",
+                   label=f"BC alone, evaluation ({evals['bc']['success_rate']:.0%})")
+    if "agent" in evals and rl:
+        ax.plot([res["rl_env_steps"]], [evals["agent"]["success_rate"]], "o", color="C3",
+                label=f"final agent, evaluation ({evals['agent']['success_rate']:.0%})")
+    ax.set(xlabel="env steps (10 Hz)", ylabel="success rate", ylim=(-0.02, 1.05),
+           title="SimLauncher over ROS, Pick and Place, real profile")
+    ax.legend(loc="lower right", fontsize=7)
     fig.tight_layout()
-    fig.savefig(run / "learning_curve.png", dpi=120)
-    (run / "results.json").write_text(json.dumps(res, indent=1))
-    return res
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
 
 
 def main(argv: list[str]) -> int:
@@ -197,8 +282,9 @@ def _main(argv: list[str]) -> int:
     if a.prepare_only:
         _say(f"artifacts ready under {art} ({time.monotonic() - t0:.0f} s)")
         return 0
-    stage_rl(a, run, bc, sim_demos, real_demos)
-    res = write_results(run, art)
+    rl = stage_rl(a, run, bc, sim_demos, real_demos)
+    evals = stage_eval(a, run, bc, rl) if a.eval_trials > 0 else {}
+    res = write_results(run, art, evals)
     _say(f"done in {time.monotonic() - t0:.0f} s: " + ", ".join(f"{k}={v}" for k, v in res.items()))
     _say(f"results: {run / 'results.json'}, curve: {run / 'learning_curve.png'}, bags: {run / 'rl' / 'actor' / 'bags'}")
     return 0

@@ -33,10 +33,14 @@ nodes:
     params:
       task: dex_grasp
       method: simlauncher
-      bc_policy: runs/real/artifacts/dex_grasp/bc_policy.slrc
+      bc_policy: runs/real/artifacts/dex_grasp/bc_policy.rec
       sim_demos: runs/real/artifacts/dex_grasp/sim_demos
-      real_demos: runs/real/artifacts/dex_grasp/real_demos
+      real_demos: runs/real/artifacts/dex_grasp/real_demos/bags   # successes only: the collect mode writes failures to real_demos/bags_failed
       run_dir: runs/real/learner
+      utd: 1.0
+      warmup_steps: 500
+      agent_overrides: "actor_update_after=1000,actor_residual_scale=0.05"   # the recipe's settings (dex_grasp_recipe_sim.yaml); the actor's must match
+      seed: 0
   - name: actor
     script: simlauncher-actor
     params:
@@ -46,5 +50,8 @@ nodes:
       control: wallclock        # real robot: 10 Hz timer (no lock-step)
       realtime_priority: 20     # SCHED_FIFO control thread (needs CAP_SYS_NICE; warns and runs normally without)
       command_delay_ms: 25      # commands leave on the camera tick grid, stamp + 25 ms (docs/bench/system.md)
-      bc_policy: runs/real/artifacts/dex_grasp/bc_policy.slrc
+      bc_policy: runs/real/artifacts/dex_grasp/bc_policy.rec
       run_dir: runs/real/actor
+      max_env_steps: 15000      # issue 9's budget: the actor stops at the end of that episode
+      agent_overrides: "actor_update_after=1000,actor_residual_scale=0.05"
+      seed: 0

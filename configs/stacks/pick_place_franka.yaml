@@ -29,10 +29,14 @@ nodes:
     params:
       task: pick_place
       method: simlauncher
-      bc_policy: runs/real/artifacts/pick_place/bc_policy.slrc
+      bc_policy: runs/real/artifacts/pick_place/bc_policy.rec
       sim_demos: runs/real/artifacts/pick_place/sim_demos
-      real_demos: runs/real/artifacts/pick_place/real_demos
+      real_demos: runs/real/artifacts/pick_place/real_demos/bags   # successes only: the collect mode writes failures to real_demos/bags_failed
       run_dir: runs/real/learner
+      utd: 1.0
+      warmup_steps: 500
+      agent_overrides: "gripper_epsilon=0.1,proposal_margin=0.02"   # the recipe's settings (pick_place_recipe_sim.yaml); the actor's must match
+      seed: 0
   - name: actor
     script: simlauncher-actor
     params:
@@ -42,5 +46,8 @@ nodes:
       control: wallclock        # real robot: 10 Hz timer (no lock-step)
       realtime_priority: 20     # SCHED_FIFO control thread (needs CAP_SYS_NICE; warns and runs normally without)
       command_delay_ms: 25      # commands leave on the camera tick grid, stamp + 25 ms (docs/bench/system.md)
-      bc_policy: runs/real/artifacts/pick_place/bc_policy.slrc
+      bc_policy: runs/real/artifacts/pick_place/bc_policy.rec
       run_dir: runs/real/actor
+      max_env_steps: 15000      # issue 9's budget: the actor stops at the end of that episode
+      agent_overrides: "gripper_epsilon=0.1,proposal_margin=0.02"
+      seed: 0

@@ -29,8 +29,9 @@ def _batch(seq, n=3, actor="a1", success_at=None):
 
 
 def _cfg(art, tmp_path, **kw):
-    kw = {"offline_updates": 2, "actor_bc_init_steps": 2, **kw}  # the warm start runs, small (full size: minutes)
-    return LearnerConfig(bc_policy=art["bc"], sim_demos=[art["demos"]], real_demos=[art["demos"]],
+    # the warm start runs, small (full size: minutes)
+    kw = {"offline_updates": 2, "actor_bc_init_steps": 2, "real_demos": [art["demos"]], **kw}
+    return LearnerConfig(bc_policy=art["bc"], sim_demos=[art["demos"]],
                          run_dir=str(tmp_path), warmup_steps=4, checkpoint_every_s=1e9, **kw)
 
 
@@ -97,3 +98,17 @@ def test_agent_overrides_reach_the_agent_and_travel_with_the_weights(art, tmp_pa
 def test_bad_agent_overrides_are_refused_with_the_reason(art, tmp_path, overrides, match):
     with pytest.raises(ValueError, match=match):
         LearnerService(_cfg(art, tmp_path, agent_overrides=overrides))
+
+
+def test_failed_episodes_in_d_real_are_loaded_and_warned_about(art, tmp_path):
+    from simlauncher.testing.artifacts import record_random_bags
+
+    failed = record_random_bags(tmp_path / "bags_failed", 2, seed=3, success=False)
+    logs, warnings = [], []
+    cfg = _cfg(art, tmp_path / "run", real_demos=[art["demos"], failed])
+    svc = LearnerService(cfg, log=logs.append, warn=warnings.append)
+    assert len(svc.buffers["real"]) > 0
+    assert any("2 of them failed" in line for line in logs)
+    assert len(warnings) == 1 and "D_real holds 2 failed episodes of 3" in warnings[0] and "bags/" in warnings[0]
+    LearnerService(_cfg(art, tmp_path / "run2"), log=logs.append, warn=warnings.append)  # expert demos: no warning
+    assert len(warnings) == 1
