@@ -167,7 +167,7 @@ def stage_rl(a, run: Path, bc: Path, sim_demos: Path, real_demos: Path) -> Path:
 
     out = run / "rl"
     done = (checkpoint_state(out / "learner") or {}).get("env_steps", 0)
-    if (out / "finished.json").exists() or done >= a.rl_steps:
+    if done >= a.rl_steps:
         _say(f"RL: {out} has finished ({done} env steps), skipping")
         return out
     steps = a.rl_steps - done  # an interrupted run resumes from the learner's checkpoint for the steps left
@@ -183,40 +183,47 @@ def stage_rl(a, run: Path, bc: Path, sim_demos: Path, real_demos: Path) -> Path:
     rc = _run_stack(stack)
     if rc != 0:
         raise SystemExit(f"the RL stack stopped with exit code {rc}; see the log above")
-    state = checkpoint_state(out / "learner") or {}
-    (out / "finished.json").write_text(json.dumps({"env_steps": state.get("env_steps", 0)}))
     return out
+
+
+def _has_result(path: Path, **fields) -> bool:
+    """``path`` holds an evaluation with these field values (an earlier one counts only for the same agent and
+    trial count: a resumed RL stage trains further)."""
+    old = json.loads(path.read_text()) if path.exists() else {}
+    return all(old.get(k) == v for k, v in fields.items())
 
 
 def stage_eval(a, run: Path, bc: Path, rl: Path) -> dict:
     """Evaluation trials on issue 9's 20 scenes: the final agent, and the launch BC alone on the same scenes."""
+    from learner_node.checkpoint import checkpoint_state
     from simlauncher.experiments.learner_eval import LearnerEvalConfig, evaluate_learner
     from simlauncher.pretrain.evaluate import EvalConfig, evaluate
 
-    res = {}
-    for name, run_eval in (
-            ("bc", lambda path: evaluate(EvalConfig(policy=str(bc), task=a.task, profile="real",
-                                                           episodes=a.eval_trials, image_size=a.image_size), path)),
-            ("agent", lambda path: evaluate_learner(LearnerEvalConfig(learner=str(rl / "learner"), trials=a.eval_trials,
-                                                                      image_size=a.image_size), path))):
-        path = run / f"eval_{name}.json"
-        if not path.exists():
-            _say(f"evaluation: {'the BC alone' if name == 'bc' else 'the final agent'}, {a.eval_trials} trials "
-                 "in the real profile")
-            run_eval(path)
-        res[name] = json.loads(path.read_text())
-    return res
+    bc_path, agent_path = run / "eval_bc.json", run / "eval_agent.json"
+    if not _has_result(bc_path, episodes=a.eval_trials):
+        _say(f"evaluation: the BC alone, {a.eval_trials} trials in the real profile")
+        evaluate(EvalConfig(policy=str(bc), task=a.task, profile="real", episodes=a.eval_trials,
+                            image_size=a.image_size), bc_path)
+    steps = (checkpoint_state(rl / "learner") or {}).get("env_steps")
+    if not _has_result(agent_path, trials=a.eval_trials, env_steps=steps):
+        _say(f"evaluation: the final agent ({steps} env steps), {a.eval_trials} trials in the real profile")
+        evaluate_learner(LearnerEvalConfig(learner=str(rl / "learner"), trials=a.eval_trials,
+                                           image_size=a.image_size), agent_path)
+    return {"bc": json.loads(bc_path.read_text()), "agent": json.loads(agent_path.read_text())}
 
 
-def _episodes(csv_path: Path) -> list[dict]:
-    """The actor's episodes.csv rows, env steps made cumulative over resumed sessions (each counts from 0)."""
+def _episodes(csv_path: Path, window: int = 20) -> list[dict]:
+    """The actor's episodes.csv rows over all its sessions: each session (a resumed run) counts its env steps
+    and its running success from scratch, so both are recomputed here over the whole run."""
     rows = list(csv.DictReader(open(csv_path))) if csv_path.exists() else []
     offset = last = 0
-    for r in rows:
+    for i, r in enumerate(rows):
         steps = int(r["env_steps"])
         if steps + offset < last:  # a new actor session
             offset = last
         last = r["env_steps"] = steps + offset
+        recent = rows[max(0, i + 1 - window):i + 1]
+        r["success_rate_20"] = sum(int(x["success"]) for x in recent) / len(recent)
     return rows
 
 

@@ -74,11 +74,12 @@ def _write_episodes(path: Path, rows: list[tuple[int, int, float]]) -> None:
 def test_results_count_env_steps_across_a_resumed_actor_and_carry_the_evaluations(tmp_path):
     run, art = tmp_path / "run", tmp_path / "run" / "artifacts" / "pick_place"
     # a second actor session (after Ctrl-C and a rerun) counts its env steps from 0 again
-    _write_episodes(run / "rl" / "actor" / "episodes.csv", [(50, 1, 1.0), (120, 0, 0.5), (60, 1, 0.67), (110, 1, 0.75)])
+    _write_episodes(run / "rl" / "actor" / "episodes.csv", [(50, 1, 1.0), (120, 0, 0.5), (60, 1, 1.0), (110, 1, 1.0)])
     _write_episodes(art / "real_demos" / "episodes.csv", [(50, 1, 1.0), (150, 0, 0.5), (200, 1, 0.67)])
     evals = {"bc": {"success_rate": 0.95}, "agent": {"success_rate": 1.0}}
     res = demo.write_results(run, art, evals)
     assert res["rl_env_steps"] == 230 and res["rl_episodes"] == 4 and res["rl_training_successes"] == 3
+    assert res["rl_training_success_last_20"] == 0.75  # over both sessions (the second one's own column says 1.0)
     assert res["dreal_yield"] == pytest.approx(0.667) and res["dreal_rollouts"] == 3
     assert res["eval_bc_success"] == 0.95 and res["eval_agent_success"] == 1.0
     assert json.loads((run / "results.json").read_text()) == res
