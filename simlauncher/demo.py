@@ -51,13 +51,19 @@ def _parse(argv):
     p.add_argument("--rl-steps", type=int, default=5000,
                    help="env steps of the SimLauncher run (5000: the step by which every seed of the recipe had "
                         "a 100 %% evaluation; issue 9's budget is 15000)")
-    p.add_argument("--rl-episodes", type=int, default=0, help="also stop after this many RL episodes (0: no cap)")
+    p.add_argument("--rl-episodes", type=int, default=0,
+                   help="also stop after this many RL episodes of this session (0: no cap)")
     p.add_argument("--eval-trials", type=int, default=20,
                    help="evaluation episodes for the final agent and the BC alone (0: skip)")
+    p.add_argument("--learner-param", action="append", default=[], metavar="NAME=VALUE",
+                   help="a learner node parameter for the RL stage, over the stack's (repeatable), e.g. "
+                        "offline_updates=0 to skip the warm start's offline updates")
     p.add_argument("--image-size", type=int, default=64, help="rendered camera resolution")
     p.add_argument("--prepare-only", action="store_true", help="build the artifacts, do not start RL")
     p.add_argument("--fresh", action="store_true", help="delete run-dir first")
-    return p.parse_args(argv)
+    args = p.parse_args(argv)
+    args.learner_params = _params(args.learner_param)  # checked before any stage runs
+    return args
 
 
 def _say(msg: str) -> None:
@@ -122,6 +128,22 @@ def _stack(template: str, overrides: dict[str, dict], out: Path) -> Path:
     return out
 
 
+def _params(items: list[str]) -> dict:
+    """``NAME=VALUE`` strings → a node's parameters, each value read as YAML (numbers, booleans, strings)."""
+    from dataclasses import fields
+
+    from learner_node.config import LearnerConfig
+
+    known, out = {f.name for f in fields(LearnerConfig)}, {}
+    for item in items:
+        name, sep, value = (x.strip() for x in item.partition("="))
+        if not sep or name not in known:
+            raise SystemExit(f"--learner-param {item!r}: expected NAME=VALUE with NAME a learner parameter "
+                             f"({', '.join(sorted(known))})")
+        out[name] = yaml.safe_load(value)
+    return out
+
+
 def _run_stack(path: Path) -> int:
     """Run a stack like ``simlauncher up``: Ctrl-C / SIGTERM stop every node cleanly (checkpoint, bags)."""
     import signal
@@ -176,7 +198,7 @@ def stage_rl(a, run: Path, bc: Path, sim_demos: Path, real_demos: Path) -> Path:
     stack = _stack(f"{a.task}_sim.yaml", {
         "sim": {"image_size": a.image_size},
         "learner": {"bc_policy": str(bc), "sim_demos": str(sim_demos), "real_demos": str(real_demos),
-                    "run_dir": str(out / "learner")},
+                    "run_dir": str(out / "learner"), **a.learner_params},
         "actor": {"bc_policy": str(bc), "run_dir": str(out / "actor"), "max_env_steps": steps,
                   "max_episodes": a.rl_episodes},
     }, run / "stacks" / "rl.yaml")
