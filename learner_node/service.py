@@ -19,7 +19,6 @@ from learner_node.config import LearnerConfig
 from learner_node.inbox import DuplicateFilter
 from learner_node.journal import Journal
 from learner_node.pacing import PacingConfig, allowed_env_steps, updates_owed
-from msgs_py.bag_io import find_bags, read_episode_bag
 from msgs_py.records import Kind, encode_record
 from msgs_py.transition_codec import record_to_transitions, weights_to_record
 from simlauncher.nn.features import FeatureExtractor
@@ -27,6 +26,7 @@ from simlauncher.rl.bc_io import load_bc_export
 from simlauncher.rl.agent import Agent
 from simlauncher.rl.buffers import EpisodeCollector, MixedSampler, ReplayBuffer
 from simlauncher.rl.config import parse_agent_overrides
+from simlauncher.rl.demo_bags import read_demo_episodes
 from simlauncher.rl.methods import method_config
 from simlauncher.rl.warm_start import warm_start
 from simlauncher.task_spec import get_task
@@ -36,19 +36,15 @@ def load_demo_buffer(patterns, extractor: FeatureExtractor, name: str, room: int
                      gamma: float | None = None, warn=None) -> ReplayBuffer:
     """Demo bags → buffer of cached features (the same reader as ``simlauncher bag``), with ``room``
     free rows beyond the demos (D_real grows with successful online episodes). ``warn``, when given, is
-    called if any loaded episode failed (D_real is successes only; D_sim may hold failures on purpose)."""
-    paths = find_bags(patterns) if patterns else []
-    episodes = [read_episode_bag(p, extractor.task) for p in paths]
-    total = sum(len(e.actions) for e in episodes)
+    called if any loaded episode failed (``simlauncher.rl.demo_bags``)."""
+    episodes = read_demo_episodes(patterns, extractor.task, name, warn)
     if not episodes:
         return ReplayBuffer(max(room, 1), extractor.state_dim, extractor.task.action_dim, name=name)
+    total = sum(len(e.actions) for e in episodes)
     buf = ReplayBuffer.from_episodes(episodes, extractor, capacity=total + room, name=name, gamma=gamma)
     failed = sum(not e.success for e in episodes)
-    log(f"loaded {len(episodes)} episodes ({len(buf)} transitions) into D_{name} from {len(paths)} bags"
+    log(f"loaded {len(episodes)} episodes ({len(buf)} transitions) into D_{name} from {len(episodes)} bags"
         + (f", {failed} of them failed" if failed else ""))
-    if failed and warn is not None:
-        warn(f"D_{name} holds {failed} failed episodes of {len(episodes)}: D_{name} is meant to hold successes only "
-             "(a collect run keeps its failures in bags_failed/ next to bags/; point the parameter at bags/)")
     return buf
 
 

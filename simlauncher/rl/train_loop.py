@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import os
 import shutil
+import sys
 import time
 from dataclasses import asdict, dataclass, field, fields, replace
 from pathlib import Path
@@ -114,13 +115,15 @@ class MissingInput(ValueError):
     """A method needs an input (BC export, demos, encoder) that the config does not give."""
 
 
-def _load_episodes(globs: tuple[str, ...], task: TaskSpec, what: str) -> list:
-    from msgs_py.bag_io import find_bags, read_episode_bag
+def _load_episodes(globs: tuple[str, ...], task: TaskSpec, name: str, what: str) -> list:
+    from simlauncher.rl.demo_bags import read_demo_episodes
 
-    bags = find_bags(list(globs))
-    if not bags:
+    # D_real: successes only (a warning names failed ones); a hybrid D_sim holds failures on purpose
+    warn = (lambda msg: print(f"warning: {msg}", file=sys.stderr)) if name == "real" else None
+    episodes = read_demo_episodes(list(globs), task, name, warn)
+    if not episodes:
         raise MissingInput(f"{what}: no episode bags match {list(globs)}")
-    return [read_episode_bag(p, task) for p in bags]
+    return episodes
 
 
 def _encoder_and_bc(cfg: TrainConfig, task: TaskSpec, agent_cfg: AgentConfig):
@@ -146,7 +149,7 @@ def _demo_buffers(cfg: TrainConfig, task: TaskSpec, mix: MixConfig, ext: Feature
             continue
         if not globs:
             raise MissingInput(f"method {cfg.method!r} samples {fr[name]:.0%} from {name!r} demos: pass {flag} <bag glob>")
-        eps = _load_episodes(globs, task, flag)
+        eps = _load_episodes(globs, task, name, flag)
         cap = sum(e.num_steps for e in eps) + (cfg.buffer_capacity if name == "real" and mix.append_success_to_real else 0)
         bufs[name] = ReplayBuffer.from_episodes(eps, ext, capacity=cap, name=f"D_{name}", gamma=gamma)
     return bufs
