@@ -36,6 +36,10 @@
 #              ($T/round36_cross_{actor,grip}_{hybrid,hybrid_succ,hybrid_ppo}.json)
 #     warm_stages  where the three warm starts' evaluation trials (the recipe, margin 0.02) fail, early closes
 #              included (failure_stages.py): $T/round36_warm_failure_stages.json
+#   Thirty-seventh round:
+#     grip_prefs  where the four warm starts' gripper critics override the BC on their evaluation trials, by task stage,
+#              held or not and gripper open or closed (grip_preferences.py): $T/round37_grip_preferences.json;
+#              needs warm, warm_succ and warm_ppo
 #     plot     docs/results/probes/takeaway3/evals.png from the committed CSVs
 # Inputs: docs/results/probes/place_round22.sh inputs bc dreal (D_sim, the launch BC and its D_real).
 set -euo pipefail
@@ -74,6 +78,8 @@ for stage in "$@"; do seed=${stage##*_}; case $stage in
           for part in actor grip critic; do
             MARGINS="-100 0.02" margins $T/round36_cross_${part}_expert.json $A --parts-from $W/warm_dsim_seed0 --parts $part
           done ;;
+  grip_prefs) .venv/bin/python docs/results/probes/grip_preferences.py $W/warm_dsim_seed0 $W/warm_hybrid_seed0 \
+            $W/warm_hybrid_succ_seed0 $W/warm_hybrid_ppo_seed0 --json $T/round37_grip_preferences.json ;;
   cross_into)
           for d in hybrid hybrid_succ hybrid_ppo; do for part in actor grip; do
             MARGINS="-100 0.02" margins $T/round36_cross_${part}_$d.json $W/warm_dsim_seed0 --parts-from $W/warm_${d}_seed0 \
