@@ -1,6 +1,7 @@
 # The best recipe per task (docs/results.md "Where each task stands"), as one resumable suite: SimLauncher, IBRL and
 # RLPD on all three tasks, pick_place's three ablations, Takeaway 2 (RLPD with 100 or 20 twin demos, and its
-# control with 20 scripted-expert demos in `real`) and Takeaway 3 (SimLauncher with a hybrid D_sim), 3 seeds each,
+# control with 20 scripted-expert demos in `real`), Takeaway 3 (SimLauncher with a hybrid D_sim) and pick_place's
+# recipe with the gripper CQL penalty, 3 seeds each,
 # 15 000 env steps, evaluation trials every 1000 steps, `real` profile. Every run's TrainConfig is the one the probe
 # scripts gave the run of the same method and seed in the results tables (docs/results/probes/place_round22.sh,
 # takeaway2_round34.sh, takeaway3_round35.sh, dex_round17.sh / dex_round23.sh, insert_round20.sh); inputs the method
@@ -17,7 +18,7 @@
 #   docs/results/probes/insert_inputs.sh human                          # ... the 20 stand-in human demos
 #   docs/results/probes/insert_round20.sh launch                        # ... the launch selection, D_real, IBRL's head
 # then
-#   simlauncher experiment configs/experiments/best_recipes.yaml [--only pick_place]   # 51 runs, 2 at a time
+#   simlauncher experiment configs/experiments/best_recipes.yaml [--only pick_place]   # 54 runs, 2 at a time
 # The BC-alone rows come from `simlauncher pretrain eval` (the same scripts' evalbc stages), not from this suite.
 name: best_recipes
 description: The best recipe per task, 3 seeds, 15 000 env steps; SimLauncher / IBRL / RLPD, pick_place's ablations and Takeaways 2 and 3.
@@ -107,6 +108,12 @@ groups:
     inputs: {sim_demos: sim_demos_hybrid_ppo}
     seeds: [0, 1, 2]
     train: {agent_overrides: {gripper_epsilon: 0.1, proposal_margin: 0.02}}
+  - name: pick_place_gripper_penalty   # thirty-seventh round: the recipe with pick_insert's gripper CQL penalty
+    tasks: [pick_place]
+    methods: [simlauncher]
+    variant: gcql05
+    seeds: [0, 1, 2]
+    train: {agent_overrides: {gripper_epsilon: 0.1, proposal_margin: 0.02, gripper_cql_weight: 0.5}}
   - name: pick_insert
     tasks: [pick_insert]
     methods: [simlauncher, ibrl, rlpd]

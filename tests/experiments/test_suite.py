@@ -76,7 +76,7 @@ def test_committed_suites_parse():
 
 def test_best_recipes_suite_gives_each_method_its_recipe():
     runs = {r.run_id: r.config for r in load_suite("configs/experiments/best_recipes.yaml").runs}
-    assert len(runs) == 51 and all(c.steps == 15_000 and c.eval_every == 1000 for c in runs.values())
+    assert len(runs) == 54 and all(c.steps == 15_000 and c.eval_every == 1000 for c in runs.values())
     ins = {m: runs[f"pick_insert/pick_insert/{m}/seed1"] for m in ("simlauncher", "ibrl", "rlpd")}
     assert ins["simlauncher"].agent_overrides["gripper_cql_weight"] == 0.5 and ins["simlauncher"].image_size == 128
     assert "gripper_cql_weight" not in ins["ibrl"].agent_overrides  # IBRL ran with the margin only
@@ -91,6 +91,10 @@ def test_best_recipes_suite_gives_each_method_its_recipe():
     failures = runs["pick_place_takeaway3_ppo/pick_place/simlauncher-hybrid-ppo/seed2"]  # ... with PPO's failures
     assert failures.sim_demos == ("runs/exp/pick_place/dsim_hybrid_ppo",)
     assert failures.agent_overrides == hybrid.agent_overrides and failures.bc == hybrid.bc
+    penalty = runs["pick_place_gripper_penalty/pick_place/simlauncher-gcql05/seed0"]  # the recipe + the penalty
+    assert penalty.agent_overrides == {**hybrid.agent_overrides, "gripper_cql_weight": 0.5}
+    assert (penalty.sim_demos, penalty.real_demos, penalty.bc) == (
+        runs["pick_place/pick_place/simlauncher/seed0"].sim_demos, hybrid.real_demos, hybrid.bc)
     dex = runs["dex_grasp/dex_grasp/simlauncher/seed2"]
     assert dex.agent_overrides == {"actor_residual_scale": 0.05, "actor_update_after": 1000} and dex.image_size == 64
 
