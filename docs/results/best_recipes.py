@@ -43,6 +43,8 @@ RECIPES = {
     "pick_place": Recipe(
         "proposal_margin=0.02, launch BC chosen by its D_real yield", "fourteenth and twenty-second rounds", 95.0,
         {"SimLauncher": tuple(f"{_PP}/sl_launch_s1_margin002_seed{s}.evals.csv" for s in range(3)),
+         "SimLauncher with the gripper penalty (gripper_cql_weight=0.5, thirty-seventh round)": tuple(
+             f"{_PP}/sl_gcql05_seed{s}.evals.csv" for s in range(3)),
          "IBRL": tuple(f"{_PP}/ibrl_enc_s1_margin002_seed{s}.evals.csv" for s in range(3)),
          "RLPD": tuple(f"{_PP}/rlpd_enc_s1_seed{s}.evals.csv" for s in range(3)),
          "RLPD on the shipped BC's encoder (fifth round)": tuple(
@@ -157,6 +159,7 @@ def task_rows(task: str, recipe: Recipe) -> list[str]:
 # One colour per method in every panel (the variants after the three methods get their own).
 COLOURS = {"SimLauncher": "C0", "IBRL": "C1", "RLPD": "C2",
            "SimLauncher without the gripper penalty": "C9",
+           "SimLauncher with the gripper penalty (gripper_cql_weight=0.5, thirty-seventh round)": "C9",
            "RLPD on the shipped BC's encoder (fifth round)": "C3",
            "SimLauncher with the frozen distilled actor": "C4",
            "SimLauncher with γ 0.99 (twenty-eighth round)": "C6",
