@@ -24,18 +24,20 @@ def eval_scene_seed(k: int, base: int = EVAL_SEED) -> int:
 
 
 def run_trials(env, act: Callable[[dict], np.ndarray], trials: int, base: int = EVAL_SEED,
-               desc: str | None = None) -> dict:
+               desc: str | None = None, per_trial: bool = False) -> dict:
     """``trials`` episodes of ``act(obs) -> action`` on ``env``, episode k on scene ``eval_scene_seed(k, base)``;
-    returns successes, success rate and mean length. ``desc``: show a progress bar with this label. The one
-    episode loop behind evaluation trials, ``pretrain eval`` and the SAC state policy's checkpoint evaluation."""
+    returns successes, success rate and mean length (and with ``per_trial`` each episode's success, in scene
+    order). ``desc``: show a progress bar with this label. The one episode loop behind evaluation trials,
+    ``pretrain eval`` and the SAC state policy's checkpoint evaluation."""
     if trials <= 0:
         raise ValueError(f"evaluation needs at least one trial, got {trials}")
     from tqdm import tqdm
 
     results = [run_trial(env, act, eval_scene_seed(k, base)) for k in tqdm(range(trials), desc=desc, disable=desc is None)]
     successes = sum(s for s, _ in results)
-    return {"trials": trials, "successes": successes, "success_rate": successes / trials,
-            "mean_length": float(np.mean([n for _, n in results]))}
+    summary = {"trials": trials, "successes": successes, "success_rate": successes / trials,
+               "mean_length": float(np.mean([n for _, n in results]))}
+    return {**summary, "per_trial": [s for s, _ in results]} if per_trial else summary
 
 
 def run_trial(env, act: Callable[[dict], np.ndarray], seed: int) -> tuple[int, int]:

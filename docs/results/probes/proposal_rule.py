@@ -11,7 +11,8 @@ the scenes (``simlauncher.rl.evaluation.eval_scene_seed``): 12345 are the runs' 
 gives scenes no run was evaluated on. ``--parts-from`` puts the named parts of another run's agent (its latest
 checkpoint's weights: the actor, the continuous critics, the gripper critic) in each run's agent, which keeps the rest:
 with a frozen distilled actor the parts of two warm starts can be crossed (thirty-sixth round). Prints successes per
-run and rule, and the share of evaluation steps that executed the BC's action (``bc_share``).
+run and rule, and the share of evaluation steps that executed the BC's action (``bc_share``); the JSON also holds
+each trial's success in scene order (``per_trial``).
 """
 from __future__ import annotations
 
@@ -63,7 +64,7 @@ def main() -> None:
         for rule, margin in ((r, m) for r in args.rules for m in args.margins):
             run.agent.cfg = replace(run.agent.cfg, proposal_q=rule, proposal_margin=margin)
             sources.clear()
-            res = run_trials(env, run.eval_act, args.trials, base=args.scene_base)
+            res = run_trials(env, run.eval_act, args.trials, base=args.scene_base, per_trial=True)
             res["bc_share"] = round(sources["bc"] / max(sum(sources.values()), 1), 4)
             rows.append({"run": path, "env_step": run.env_step, "rule": rule, "margin": margin,
                          "scene_base": args.scene_base, **res,
