@@ -20,24 +20,21 @@ from collections import Counter, defaultdict
 import numpy as np
 import torch
 
+from gripper_agreement import NAMES, commands   # the sibling probe: BC's and critic's gripper commands of states
 from simlauncher.nn.heads import gripper_index
 from simlauncher.rl.evaluation import EVAL_SEED, eval_scene_seed
 from simlauncher.rl.train_loop import load_checkpointed_run, obs_to_state
 
-NAMES = ("close", "stay", "open")  # gripper class 0 / 1 / 2 = command -1 / 0 / +1 (task_spec.GRIPPER_VALUES)
 OPEN_WIDTH_M = 0.06
 """A gripper wider than this counts as open (the Franka hand opens to 0.08 m, closes to 0 on nothing and to about
 0.036 m on the banana)."""
 
 
-@torch.no_grad()
 def step_record(run, env, obs) -> tuple[dict, np.ndarray]:
     """What the BC, the gripper critic and the proposal choose in the current state; → (record, executed action)."""
     state = obs_to_state(obs, run.ext)
-    s = torch.as_tensor(state[None], dtype=torch.float32)
     ac = run.task.continuous_dim
-    bc = int(gripper_index(run.bc.act_tensor(s)[:, ac])[0])
-    critic = int(run.agent.grip(s).mean(0).argmax(-1)[0])
+    bc, critic, _ = (int(x[0]) for x in commands(run, state[None]))
     res = run.eval_proposal.propose(state, run.env_step, deterministic=True)
     executed = int(gripper_index(torch.as_tensor(res.action[ac:ac + 1]))[0])
     scene = env.scene_state()
