@@ -1,10 +1,10 @@
 # The best recipe per task (docs/results.md "Where each task stands"), as one resumable suite: SimLauncher, IBRL and
 # RLPD on all three tasks, pick_place's three ablations, Takeaway 2 (RLPD with 100 or 20 twin demos, and its
 # control with 20 scripted-expert demos in `real`), Takeaway 3 (SimLauncher with a hybrid D_sim) and pick_place's
-# recipe with the gripper CQL penalty, 3 seeds each,
+# recipe with the gripper CQL penalty, and IBRL with that penalty on pick_place and pick_insert, 3 seeds each,
 # 15 000 env steps, evaluation trials every 1000 steps, `real` profile. Every run's TrainConfig is the one the probe
 # scripts gave the run of the same method and seed in the results tables (docs/results/probes/place_round22.sh,
-# takeaway2_round34.sh, takeaway3_round35.sh, dex_round17.sh / dex_round23.sh, insert_round20.sh); inputs the method
+# takeaway2_round34.sh, takeaway3_round35.sh, place_round37.sh, baselines_round38.sh, dex_round17.sh / dex_round23.sh, insert_round20.sh); inputs the method
 # does not read (RLPD's D_sim, IBRL's D_sim) are left out, which changes nothing (simlauncher/rl/train_loop.py loads
 # only the buffers in the method's mix).
 #
@@ -18,7 +18,7 @@
 #   docs/results/probes/insert_inputs.sh human                          # ... the 20 stand-in human demos
 #   docs/results/probes/insert_round20.sh launch                        # ... the launch selection, D_real, IBRL's head
 # then
-#   simlauncher experiment configs/experiments/best_recipes.yaml [--only pick_place]   # 54 runs, 2 at a time
+#   simlauncher experiment configs/experiments/best_recipes.yaml [--only pick_place]   # 60 runs, 2 at a time
 # The BC-alone rows come from `simlauncher pretrain eval` (the same scripts' evalbc stages), not from this suite.
 name: best_recipes
 description: The best recipe per task, 3 seeds, 15 000 env steps; SimLauncher / IBRL / RLPD, pick_place's ablations and Takeaways 2 and 3.
@@ -114,6 +114,12 @@ groups:
     variant: gcql05
     seeds: [0, 1, 2]
     train: {agent_overrides: {gripper_epsilon: 0.1, proposal_margin: 0.02, gripper_cql_weight: 0.5}}
+  - name: pick_place_ibrl_gripper_penalty   # thirty-eighth round: IBRL with the same penalty (baselines_round38.sh)
+    tasks: [pick_place]
+    methods: [ibrl]
+    variant: gcql05
+    seeds: [0, 1, 2]
+    train: {agent_overrides: {gripper_epsilon: 0.1, proposal_margin: 0.02, gripper_cql_weight: 0.5}}
   - name: pick_insert
     tasks: [pick_insert]
     methods: [simlauncher, ibrl, rlpd]
@@ -122,6 +128,12 @@ groups:
     per_method:
       simlauncher: {agent_overrides: {gripper_epsilon: 0.1, proposal_margin: 0.02, gripper_cql_weight: 0.5}}  # twentieth round
       rlpd: {agent_overrides: {gripper_epsilon: 0.1}}
+  - name: pick_insert_ibrl_gripper_penalty   # thirty-eighth round: IBRL with SimLauncher's gripper penalty
+    tasks: [pick_insert]
+    methods: [ibrl]
+    variant: gcql05
+    seeds: [0, 1, 2]
+    train: {image_size: 128, agent_overrides: {gripper_epsilon: 0.1, proposal_margin: 0.02, gripper_cql_weight: 0.5}}
   - name: dex_grasp
     tasks: [dex_grasp]
     methods: [simlauncher, ibrl, rlpd]

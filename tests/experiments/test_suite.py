@@ -76,7 +76,7 @@ def test_committed_suites_parse():
 
 def test_best_recipes_suite_gives_each_method_its_recipe():
     runs = {r.run_id: r.config for r in load_suite("configs/experiments/best_recipes.yaml").runs}
-    assert len(runs) == 54 and all(c.steps == 15_000 and c.eval_every == 1000 for c in runs.values())
+    assert len(runs) == 60 and all(c.steps == 15_000 and c.eval_every == 1000 for c in runs.values())
     ins = {m: runs[f"pick_insert/pick_insert/{m}/seed1"] for m in ("simlauncher", "ibrl", "rlpd")}
     assert ins["simlauncher"].agent_overrides["gripper_cql_weight"] == 0.5 and ins["simlauncher"].image_size == 128
     assert "gripper_cql_weight" not in ins["ibrl"].agent_overrides  # IBRL ran with the margin only
@@ -95,6 +95,11 @@ def test_best_recipes_suite_gives_each_method_its_recipe():
     assert penalty.agent_overrides == {**hybrid.agent_overrides, "gripper_cql_weight": 0.5}
     assert (penalty.sim_demos, penalty.real_demos, penalty.bc) == (
         runs["pick_place/pick_place/simlauncher/seed0"].sim_demos, hybrid.real_demos, hybrid.bc)
+    for task in ("pick_place", "pick_insert"):  # IBRL with the penalty: IBRL's inputs, SimLauncher's penalty
+        fair = runs[f"{task}_ibrl_gripper_penalty/{task}/ibrl-gcql05/seed1"]
+        plain = runs[f"{task}/{task}/ibrl/seed1"]
+        assert fair.agent_overrides == {**plain.agent_overrides, "gripper_cql_weight": 0.5}
+        assert (fair.bc, fair.real_demos, fair.image_size) == (plain.bc, plain.real_demos, plain.image_size)
     dex = runs["dex_grasp/dex_grasp/simlauncher/seed2"]
     assert dex.agent_overrides == {"actor_residual_scale": 0.05, "actor_update_after": 1000} and dex.image_size == 64
 
