@@ -39,6 +39,7 @@ class Recipe:
 
 
 _PP, _DEX, _INS = "probes/launch_selection", "probes/dex_residual", "probes/insert_rl20"
+IBRL_PENALTY = "IBRL with the gripper penalty (gripper_cql_weight=0.5, thirty-eighth round)"
 RECIPES = {
     "pick_place": Recipe(
         "proposal_margin=0.02, launch BC chosen by its D_real yield", "fourteenth and twenty-second rounds", 95.0,
@@ -46,6 +47,7 @@ RECIPES = {
          "SimLauncher with the gripper penalty (gripper_cql_weight=0.5, thirty-seventh round)": tuple(
              f"{_PP}/sl_gcql05_seed{s}.evals.csv" for s in range(3)),
          "IBRL": tuple(f"{_PP}/ibrl_enc_s1_margin002_seed{s}.evals.csv" for s in range(3)),
+         IBRL_PENALTY: tuple(f"{_PP}/round38_ibrl_place_gcql05_seed{s}.evals.csv" for s in range(2)),  # seed 2 not run
          "RLPD": tuple(f"{_PP}/rlpd_enc_s1_seed{s}.evals.csv" for s in range(3)),
          "RLPD on the shipped BC's encoder (fifth round)": tuple(
              f"reduced_cpu_15k/{g}/pick_place/rlpd/seed{s}/evals.csv"
@@ -62,8 +64,9 @@ RECIPES = {
          "SimLauncher without the gripper penalty": tuple(f"{_INS}/sl_slot_margin002{s}.evals.csv"
                                                           for s in ("", "_s1", "_s2")),
          "IBRL": tuple(f"{_INS}/ibrl_slot_margin002{s}.evals.csv" for s in ("", "_s1", "_s2")),
+         IBRL_PENALTY: tuple(f"{_INS}/round38_ibrl_insert_gcql05_seed{s}.evals.csv" for s in range(3)),
          "RLPD": tuple(f"{_INS}/rlpd_slot{s}.evals.csv" for s in ("", "_s1", "_s2"))},
-        "IBRL runs with the margin, not the gripper penalty; IBRL seed 1 was resumed at 2000 (twenty-first round)"),
+        "IBRL runs with the margin, and with the gripper penalty in its own row; IBRL seed 1 was resumed at 2000 (twenty-first round)"),
     "dex_grasp": Recipe(
         "actor_residual_scale=0.05 actor_update_after=1000", "seventeenth round (IBRL, RLPD: sixteenth and twenty-third)",
         80.0,
@@ -160,6 +163,7 @@ def task_rows(task: str, recipe: Recipe) -> list[str]:
 COLOURS = {"SimLauncher": "C0", "IBRL": "C1", "RLPD": "C2",
            "SimLauncher without the gripper penalty": "C9",
            "SimLauncher with the gripper penalty (gripper_cql_weight=0.5, thirty-seventh round)": "C9",
+           IBRL_PENALTY: "peru",
            "RLPD on the shipped BC's encoder (fifth round)": "C3",
            "SimLauncher with the frozen distilled actor": "C4",
            "SimLauncher with γ 0.99 (twenty-eighth round)": "C6",
