@@ -18,10 +18,11 @@ from simlauncher.rl.train_loop import read_machine_log, saved_config
 
 
 def log_summary(run_dir: Path) -> dict:
-    """env_steps and wall_s from the JSON result `simlauncher train` printed at the end of RUN_DIR.log."""
+    """env_steps and wall_s from the JSON result `simlauncher train` printed at the end of RUN_DIR.log: the last
+    one, since a resumed run appends its log (warm_probe_run.sh) and each finished session prints its own."""
     log = run_dir.with_name(run_dir.name + ".log")
     text = log.read_text(errors="replace") if log.is_file() else ""
-    found = {k: float(m.group(1)) for k in ("env_steps", "wall_s") if (m := re.search(rf'"{k}": ([0-9.]+)', text))}
+    found = {k: float(m[-1]) for k in ("env_steps", "wall_s") if (m := re.findall(rf'"{k}": ([0-9.]+)', text))}
     found["divergence_warnings"] = text.count("The simulation is unstable")
     return found
 

@@ -7,9 +7,10 @@ TASK=${TASK:-pick_place}; D=runs/exp/$TASK
 name=$1; shift
 O=${OUT:-runs/probe2}
 mkdir -p $O
+echo "== $(date -u +%FT%TZ) start: $name" >> $O/$name.log
 sims=(); for d in ${SIM:-$D/dsim}; do sims+=("$d/*"); done   # SIM: one or more demo directories, space-separated
 .venv/bin/python -m simlauncher.cli train --task $TASK --method ${METHOD:-simlauncher} --profile real --seed ${SEED:-0} \
   --steps ${STEPS:-3000} --image-size ${IMAGE_SIZE:-64} --warmup-steps 500 --checkpoint-every 500 \
   --sim-demos "${sims[@]}" --real-demos "${REAL:-$D/dreal/*}" --bc ${BC:-$D/bc_sim/bc_policy.rec} \
-  --out $O/$name "$@" > $O/$name.log 2>&1
+  --out $O/$name "$@" >> $O/$name.log 2>&1   # appended: a rerun resumes the run, and its log keeps every session
 echo DONE >> $O/$name.log
