@@ -8,7 +8,8 @@
         docs/results/probes/takeaway3/sl_hybrid
 
 Each argument is a method directory with ``seed*/episodes.csv`` (the suite's committed CSVs) or the common prefix of
-probe runs committed as ``PREFIX_seedS.episodes.csv`` (``commit_run.py``). ``bc_frac`` is the
+probe runs committed as ``PREFIX_seedS.episodes.csv`` (``commit_run.py``), or the seeds' episodes CSVs named one by
+one, comma-separated (runs committed under other names, e.g. ``ibrl_slot_margin002{,_s1,_s2}.episodes.csv``). ``bc_frac`` is the
 per-episode share of steps where the action proposal chose BC's action; it is weighted by episode length here.
 """
 import csv
@@ -24,9 +25,13 @@ def seed_stats(episodes_csv: Path) -> tuple[float, float]:
 
 
 if __name__ == "__main__":
-    for method_dir in map(Path, sys.argv[1:]):
-        files = sorted(method_dir.glob("seed*/episodes.csv")) or sorted(
-            method_dir.parent.glob(f"{method_dir.name}_seed*.episodes.csv"))
+    for arg in sys.argv[1:]:
+        method_dir = Path(arg)
+        if arg.endswith(".episodes.csv"):   # the seeds' committed CSVs named one by one, comma-separated
+            files = [Path(f) for f in arg.split(",")]
+        else:
+            files = sorted(method_dir.glob("seed*/episodes.csv")) or sorted(
+                method_dir.parent.glob(f"{method_dir.name}_seed*.episodes.csv"))
         if not files:
             sys.exit(f"{method_dir}: no seed*/episodes.csv under it and no {method_dir.name}_seed*.episodes.csv beside it")
         stats = [seed_stats(p) for p in files]

@@ -33,25 +33,26 @@ def run_csvs(run: str) -> tuple[Path, Path]:
     return Path(run, "evals.csv"), Path(run, "episodes.csv")
 
 
-def table_row(label: str, run_dir: str, from_step: int) -> str:
+def table_row(label: str, run_dir: str, from_step: int, to_step: float = float("inf")) -> str:
     evals_csv, episodes_csv = run_csvs(run_dir)
-    evals = eval_success(evals_csv)   # % by env step
+    evals = {k: v for k, v in eval_success(evals_csv).items() if k <= to_step}   # % by env step
     steps = sorted(evals)
     window = [evals[k] for k in steps if k >= from_step]
     mean = f"{sum(window) / len(window):.1f} % ({from_step}–{steps[-1]})" if window else "–"
     first = first_full_success(evals)
     first = "never" if first is None else str(first)
-    share = episode_share(read_csv(episodes_csv))
+    share = episode_share([e for e in read_csv(episodes_csv) if float(e["env_step"]) <= to_step])
     row = " ".join(str(round(evals[k])) for k in steps)
     return f"| {label} | {row} | {mean} | {round(evals[steps[-1]])} % at {steps[-1]} | {first} | {share} |"
 
 
-def pooled_row(label: str, run_dirs: list[str], from_step: int) -> str:
+def pooled_row(label: str, run_dirs: list[str], from_step: int, to_step: float = float("inf")) -> str:
     try:
         steps, success = eval_success_over_seeds([run_csvs(d)[0] for d in run_dirs])
     except ValueError as e:
         raise SystemExit(str(e)) from None
-    success = np.array(success)   # seeds × steps
+    kept = [i for i, k in enumerate(steps) if k <= to_step]
+    steps, success = [steps[i] for i in kept], np.array(success)[:, kept]   # seeds × steps
     in_window = np.array(steps) >= from_step
     window = success[:, in_window].mean(1) if in_window.any() else None
     mean = f"{window.mean():.1f} ± {window.std():.1f} % ({from_step}–{steps[-1]})" if window is not None else "–"
@@ -68,6 +69,9 @@ def main() -> None:
     ap.add_argument("runs", nargs="+", metavar="LABEL=RUN_DIR",
                     help="a label and a `simlauncher train --out` dir (or a committed RUN.evals.csv)")
     ap.add_argument("--from-step", type=int, default=3000, help="first env step of the averaged window")
+    ap.add_argument("--to-step", type=int, default=None,
+                    help="last env step of every column (default: the run's last), e.g. to compare a stopped run "
+                         "with a complete one over the steps both reached")
     args = ap.parse_args()
     for item in args.runs:
         label, _, path = item.rpartition("=")   # the last '=': labels may contain one ("s = 0.05")
@@ -80,7 +84,9 @@ def main() -> None:
                 if not f.is_file():
                     raise SystemExit(f"{f} not found: is {d!r} a `simlauncher train --out` dir run with --eval-every, "
                                      "or a committed RUN.evals.csv with its RUN.episodes.csv?")
-        print(table_row(label, path, args.from_step) if len(dirs) == 1 else pooled_row(label, dirs, args.from_step))
+        to_step = float("inf") if args.to_step is None else args.to_step
+        print(table_row(label, path, args.from_step, to_step) if len(dirs) == 1
+              else pooled_row(label, dirs, args.from_step, to_step))
 
 
 if __name__ == "__main__":
