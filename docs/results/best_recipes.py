@@ -47,7 +47,7 @@ RECIPES = {
          "SimLauncher with the gripper penalty (gripper_cql_weight=0.5, thirty-seventh round)": tuple(
              f"{_PP}/sl_gcql05_seed{s}.evals.csv" for s in range(3)),
          "IBRL": tuple(f"{_PP}/ibrl_enc_s1_margin002_seed{s}.evals.csv" for s in range(3)),
-         IBRL_PENALTY: tuple(f"{_PP}/round38_ibrl_place_gcql05_seed{s}.evals.csv" for s in range(2)),  # seed 2 not run
+         IBRL_PENALTY: tuple(f"{_PP}/round38_ibrl_place_gcql05_seed{s}.evals.csv" for s in range(3)),
          "RLPD": tuple(f"{_PP}/rlpd_enc_s1_seed{s}.evals.csv" for s in range(3)),
          "RLPD on the shipped BC's encoder (fifth round)": tuple(
              f"reduced_cpu_15k/{g}/pick_place/rlpd/seed{s}/evals.csv"
