@@ -9,7 +9,8 @@ margin). At every step, before acting, it records from the simulator's privilege
 object is held and whether the gripper is open, the BC's gripper command, the gripper critic's greedy command (argmax of its ensemble mean, the
 command of the RL action) and which action the proposal executed. Per stage (split by held and by open) it prints the
 steps, the share where the critic's command differs from the BC's, the commands it prefers there, and the share of
-steps whose executed gripper command is not the BC's (the critic's preference acted on).
+steps whose executed gripper command is not the BC's (the critic's preference acted on); then the same for the failed
+trials' steps alone.
 """
 from __future__ import annotations
 
@@ -87,6 +88,14 @@ def probe(path: str, trials: int) -> dict:
             "by_stage_failed_trials": summarise([r for r in records if not r["success"]])}
 
 
+def print_rows(rows: list[dict], indent: str) -> None:
+    for row in rows:
+        print(f"{indent}stage {row['stage']} {'held' if row['held'] else 'free'}, gripper "
+              f"{'open' if row['gripper_open'] else 'closed'}: {row['steps']} steps, critic ≠ BC on "
+              f"{row['critic_differs']:.0%} {row['critic_prefers']}, executed grip ≠ BC's on "
+              f"{row['executed_not_bc_grip']:.0%}, RL action on {row['rl_action']:.0%}", flush=True)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("runs", nargs="+", help="training run directories (with latest.json)")
@@ -97,11 +106,9 @@ def main() -> None:
     for path in args.runs:
         res = probe(path, args.trials)
         print(f"{path} @ {res['env_step']} (margin {res['margin']}): {res['successes']}/{res['trials']}")
-        for row in res["by_stage"]:
-            print(f"  stage {row['stage']} {'held' if row['held'] else 'free'}, gripper "
-                  f"{'open' if row['gripper_open'] else 'closed'}: {row['steps']} steps, critic ≠ BC on "
-                  f"{row['critic_differs']:.0%} {row['critic_prefers']}, executed grip ≠ BC's on "
-                  f"{row['executed_not_bc_grip']:.0%}, RL action on {row['rl_action']:.0%}", flush=True)
+        print_rows(res["by_stage"], "  ")
+        print("  the failed trials' steps alone:")
+        print_rows(res["by_stage_failed_trials"], "    ")
         out.append(res)
     if args.json:
         with open(args.json, "w") as f:
