@@ -69,7 +69,7 @@ def main() -> None:
     ap.add_argument("runs", nargs="+", metavar="LABEL=RUN_DIR",
                     help="a label and a `simlauncher train --out` dir (or a committed RUN.evals.csv)")
     ap.add_argument("--from-step", type=int, default=3000, help="first env step of the averaged window")
-    ap.add_argument("--to-step", type=int, default=None,
+    ap.add_argument("--to-step", type=float, default=float("inf"),
                     help="last env step of every column (default: the run's last), e.g. to compare a stopped run "
                          "with a complete one over the steps both reached")
     args = ap.parse_args()
@@ -84,9 +84,8 @@ def main() -> None:
                 if not f.is_file():
                     raise SystemExit(f"{f} not found: is {d!r} a `simlauncher train --out` dir run with --eval-every, "
                                      "or a committed RUN.evals.csv with its RUN.episodes.csv?")
-        to_step = float("inf") if args.to_step is None else args.to_step
-        print(table_row(label, path, args.from_step, to_step) if len(dirs) == 1
-              else pooled_row(label, dirs, args.from_step, to_step))
+        print(table_row(label, path, args.from_step, args.to_step) if len(dirs) == 1
+              else pooled_row(label, dirs, args.from_step, args.to_step))
 
 
 if __name__ == "__main__":

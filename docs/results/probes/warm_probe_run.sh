@@ -1,6 +1,8 @@
 #!/bin/bash
 # usage: [TASK=pick_place] [OUT=runs/probe3] [SEED=1] [STEPS=6000] [IMAGE_SIZE=64] [SIM="runs/exp/TASK/dsim ..."] warm_probe_run.sh NAME [--agent k=v ...] [--eval-every N]
 # (the warm-start probes p1-p7 wrote to runs/probe2, the evaluation-trial probes p8-p15 to runs/probe3)
+# The log NAME.log is appended (a rerun resumes the run and keeps the earlier sessions' lines): the run is finished
+# when the log's LAST line is DONE (`tail -n 1`); a DONE from an earlier session stays above the next start line.
 cd "$(dirname "$0")/../../.."   # the repository root
 export MUJOCO_GL=egl OMP_NUM_THREADS=1
 TASK=${TASK:-pick_place}; D=runs/exp/$TASK
