@@ -8,17 +8,12 @@
 # does not read (RLPD's D_sim, IBRL's D_sim) are left out, which changes nothing (simlauncher/rl/train_loop.py loads
 # only the buffers in the method's mix).
 #
-# Inputs first (each script resumes; the wall times are this 2-core machine's, docs/results.md):
-#   docs/results/probes/place_round22.sh inputs bc dreal headbc        # pick_place, about 15 min
-#   docs/results/probes/takeaway2_round34.sh expreal                    # ... Takeaway 2's control demos, about 2 min
-#   docs/results/probes/takeaway3_round35.sh hybrid hybrid_ppo          # ... Takeaway 3's hybrid D_sims, about 75 min
-#   docs/results/probes/dex_inputs.sh state demos bc_0 bc_1 bc_2 bc_3   # dex_grasp: D_sim, human demos, 4 BC seeds
-#   NO_RL=1 docs/results/probes/dex_round16.sh                          # ... the launch selection, D_real, IBRL's head
-#   docs/results/probes/insert_round19.sh dlat bclat_0 bclat_1          # pick_insert: latency-1 demos and 2 BC seeds
-#   docs/results/probes/insert_inputs.sh human                          # ... the 20 stand-in human demos
-#   docs/results/probes/insert_round20.sh launch                        # ... the launch selection, D_real, IBRL's head
-# then
+# Inputs: the `prepare:` list below holds the commands that build every artifact under `tasks:` (each resumes;
+# the wall times are this 2-core machine's, docs/results.md). `simlauncher experiment` runs the ones whose artifacts
+# are missing, in order, before the first run (`--dry-run` lists them; `--no-prepare` only checks), so on a fresh
+# clone the one command
 #   simlauncher experiment configs/experiments/best_recipes.yaml [--only pick_place]   # 60 runs, 2 at a time
+# builds the inputs of the selected runs' tasks and then trains.
 # The BC-alone rows come from `simlauncher pretrain eval` (the same scripts' evalbc stages), not from this suite.
 name: best_recipes
 description: The best recipe per task, 3 seeds, 15 000 env steps; SimLauncher / IBRL / RLPD, pick_place's ablations and Takeaways 2 and 3.
@@ -60,6 +55,32 @@ tasks:
     sim_demos: runs/exp/dex_grasp/dsim
     real_demos: runs/exp/dex_grasp_sel/sel_1
     human_demos: runs/exp/dex_grasp/human0
+prepare:   # in order; a step is skipped when every artifact it provides exists (simlauncher/experiments/prepare.py)
+  - task: pick_place    # D_sim, the 20 stand-in human demos, the launch BC, its D_real, IBRL's head: about 15 min
+    provides: [sim_demos, human_demos, sim_bc, real_demos, human_bc]
+    run: docs/results/probes/place_round22.sh inputs bc dreal headbc
+  - task: pick_place    # Takeaway 2's control: 20 scripted-expert demos in `real`, about 2 min
+    provides: [expert_real_demos]
+    run: docs/results/probes/takeaway2_round34.sh expreal
+  - task: pick_place    # Takeaway 3: the SAC and PPO state policies' training episodes as D_sim, about 75 min
+    provides: [sim_demos_hybrid, sim_demos_hybrid_ppo]
+    run: docs/results/probes/takeaway3_round35.sh hybrid hybrid_ppo
+  - task: dex_grasp     # the state policy, D_sim, the human demos and 4 BC seeds (the row's inputs need AVX-512
+                        # convolution kernels: DNNL_MAX_CPU_ISA=AVX512_CORE on such a host; AVX2 gives the rebuilt ones)
+    provides: [sim_demos, human_demos, sim_bc]
+    run: docs/results/probes/dex_inputs.sh state demos bc_0 bc_1 bc_2 bc_3
+  - task: dex_grasp     # the launch selection over those BCs, the chosen one's D_real, IBRL's head
+    provides: [real_demos, human_bc]
+    run: NO_RL=1 docs/results/probes/dex_round16.sh
+  - task: pick_insert   # the latency-1 twin demos and 2 BC seeds
+    provides: [sim_demos, sim_bc]
+    run: docs/results/probes/insert_round19.sh dlat bclat_0 bclat_1
+  - task: pick_insert   # the 20 stand-in human demos
+    provides: [human_demos]
+    run: docs/results/probes/insert_inputs.sh human
+  - task: pick_insert   # the launch selection, D_real, IBRL's head
+    provides: [real_demos, human_bc]
+    run: docs/results/probes/insert_round20.sh launch
 groups:
   - name: pick_place
     tasks: [pick_place]

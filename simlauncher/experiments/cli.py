@@ -1,11 +1,12 @@
 """``simlauncher experiment``: run a suite YAML (resumable run by run), or prepare its inputs.
 
-  simlauncher experiment <suite.yaml> [--workers 2] [--only main pick_place] [--dry-run] [--report-only]
+  simlauncher experiment <suite.yaml> [--workers 2] [--only main pick_place] [--dry-run] [--report-only] [--no-prepare]
   simlauncher experiment rollouts --bc <export> --out <dir> [--successes 20 --profile real ...]   (D_real)
   simlauncher experiment head-bc <bags...> --encoder <export> --out <file.rec>                    (IBRL's BC)
   simlauncher experiment eval-learner --learner <learner run_dir> [--trials 20 --out F.json]  (a ROS run's agent)
 
-After the runs (and with --report-only, at any time, also while runs are going), the suite's CSVs, PNG
+First the suite's ``prepare:`` commands build the inputs its runs lack (skipped where they exist), and every run's
+inputs are checked; then the runs. After the runs (and with --report-only, at any time, also while runs are going), the suite's CSVs, PNG
 learning curves and ``summary.md`` tables are written under the suite's ``results_dir``.
 """
 from __future__ import annotations
@@ -17,6 +18,7 @@ import sys
 from simlauncher.config_docs import add_dataclass_args, dataclass_from_args
 from simlauncher.experiments.artifacts import HeadBCConfig, RolloutConfig
 from simlauncher.experiments.learner_eval import LearnerEvalConfig
+from simlauncher.experiments.prepare import PrepareError
 
 
 def _add_fields(p: argparse.ArgumentParser, cls) -> None:
@@ -38,6 +40,8 @@ def _suite_parser() -> argparse.ArgumentParser:
     p.add_argument("--only", nargs="*", default=[], help="run only runs whose id contains every one of these substrings")
     p.add_argument("--dry-run", action="store_true", help="list the runs and whether each is done; run nothing")
     p.add_argument("--report-only", action="store_true", help="only export CSVs, PNGs and summary.md from what exists")
+    p.add_argument("--no-prepare", action="store_true",
+                   help="do not run the suite's `prepare:` commands; stop if a run's inputs are missing")
     return p
 
 
@@ -49,15 +53,37 @@ def _run_suite(argv: list[str]) -> int:
     a = _suite_parser().parse_args(argv)
     suite = load_suite(a.suite)
     if a.dry_run:
-        for r in select(suite, a.only):
-            print(f"{'done   ' if is_done(r) else 'pending'} {r.run_id}  ({r.config.steps} steps)")
+        _print_plan(suite, select(suite, a.only), is_done)
         return 0
     failed = 0
     if not a.report_only:
+        _prepare_inputs(suite, select(suite, a.only), run=not a.no_prepare)
         results = run_suite(suite, a.workers, a.only)
         failed = sum(not r.get("ok") for r in results)
     print(json.dumps(export(suite), indent=2))
     return 1 if failed else 0
+
+
+def _print_plan(suite, runs, is_done) -> None:
+    from simlauncher.experiments.prepare import missing_roles, steps_for
+
+    for step in steps_for(suite, runs):
+        missing = missing_roles(suite, step)
+        print(f"{'pending' if missing else 'present'} prepare [{step.label}]  `{step.run}`")
+    for r in runs:
+        print(f"{'done   ' if is_done(r) else 'pending'} {r.run_id}  ({r.config.steps} steps)")
+
+
+def _prepare_inputs(suite, runs, run: bool) -> None:
+    """Build the runs' missing inputs with the suite's prepare steps (unless ``run`` is False), then check them."""
+    from simlauncher.experiments.prepare import missing_inputs, run_prepare
+
+    if run:
+        run_prepare(suite, runs)
+    lacking = missing_inputs(suite, runs)
+    if lacking:
+        raise FileNotFoundError(f"{len(lacking)} input path(s) of the selected runs do not exist; no run was started:\n  "
+                                + "\n  ".join(lacking))
 
 
 def _sub_parser(name: str, cls, help_: str) -> argparse.ArgumentParser:
@@ -111,7 +137,7 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("simlauncher experiment: interrupted; rerun the same command to resume", file=sys.stderr)
         return 130
-    except (ValueError, FileNotFoundError) as exc:  # SuiteError, MissingInput, bad bags: one clear line
+    except (ValueError, FileNotFoundError, PrepareError) as exc:  # SuiteError, MissingInput, bad bags: one clear message
         print(f"simlauncher experiment: error: {exc}", file=sys.stderr)
         return 2
 

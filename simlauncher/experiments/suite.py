@@ -98,6 +98,49 @@ class RunSpec:
 
 
 @dataclass(frozen=True)
+class PrepareStep:
+    """One input command of a suite."""
+
+    task: str
+    """Task whose artifacts the command builds (a key of the suite's ``tasks:``)."""
+    provides: tuple[str, ...]
+    """Artifact roles of that task the command makes; the step is skipped when all of them exist."""
+    run: str
+    """Shell command (``bash -c``), run from the current directory."""
+
+    @property
+    def label(self) -> str:
+        """Short name for logs: the task and the roles."""
+        return f"{self.task}: {', '.join(self.provides)}"
+
+
+def parse_prepare(items, tasks: dict) -> tuple[PrepareStep, ...]:
+    """Validate a suite's ``prepare:`` list against its ``tasks:`` (every provided role must be an artifact)."""
+    if items is None:
+        return ()
+    if not isinstance(items, list):
+        raise SuiteError("prepare: expected a list of {task, provides, run} steps")
+    steps = []
+    for i, item in enumerate(items):
+        where = f"prepare[{i}]"
+        if not isinstance(item, dict) or set(item) != {"task", "provides", "run"}:
+            raise SuiteError(f"{where}: each step is a mapping with exactly the keys task, provides and run")
+        task, provides, run = item["task"], item["provides"], item["run"]
+        if task not in tasks:
+            raise SuiteError(f"{where}.task: {task!r} has no entry under `tasks:`")
+        if not isinstance(provides, list) or not provides or not all(isinstance(r, str) for r in provides):
+            raise SuiteError(f"{where}.provides: expected a non-empty list of artifact roles of tasks.{task}")
+        unknown = [r for r in provides if r not in tasks[task]]
+        if unknown:
+            raise SuiteError(f"{where}.provides: {unknown} are not artifacts of tasks.{task} "
+                             f"(it has {sorted(tasks[task])})")
+        if not isinstance(run, str) or not run.strip():
+            raise SuiteError(f"{where}.run: expected a shell command")
+        steps.append(PrepareStep(str(task), tuple(provides), run))
+    return tuple(steps)
+
+
+@dataclass(frozen=True)
 class Suite:
     """A parsed suite file."""
 
@@ -119,6 +162,8 @@ class Suite:
     """'module:function(task, profile, image_size, seed) -> env' for tests; empty = SimLauncherEnv."""
     source: dict = field(default_factory=dict)
     """The raw YAML mapping (recorded beside each run)."""
+    prepare: tuple[PrepareStep, ...] = ()
+    """Input commands run before the runs (simlauncher.experiments.prepare), in suite order."""
 
 
 def _as_globs(value, where: str) -> tuple[str, ...]:
@@ -202,7 +247,7 @@ def parse_suite(data: dict, base: Path | None = None) -> Suite:
     if not isinstance(data, dict):
         raise SuiteError("suite file must be a YAML mapping with keys name, tasks, groups")
     unknown = set(data) - {"name", "out_dir", "results_dir", "workers", "train", "tasks", "groups", "reset_s",
-                           "control_hz", "env_factory", "description"}
+                           "control_hz", "env_factory", "description", "prepare"}
     if unknown:
         raise SuiteError(f"unknown top-level keys {sorted(unknown)}")
     tasks = data.get("tasks") or {}
@@ -225,7 +270,7 @@ def parse_suite(data: dict, base: Path | None = None) -> Suite:
         raise SuiteError(f"runs {sorted(dup)} appear twice; give one of the groups a distinct `variant`")
     return Suite(name, out_dir, results_dir, int(data.get("workers", 2)), tuple(runs),
                  float(data.get("reset_s", 10.0)), float(data.get("control_hz", 10.0)),
-                 str(data.get("env_factory", "")), data)
+                 str(data.get("env_factory", "")), data, parse_prepare(data.get("prepare"), tasks))
 
 
 def load_suite(path: str | Path) -> Suite:
