@@ -1,6 +1,6 @@
 """``simlauncher experiment``: run a suite YAML (resumable run by run), or prepare its inputs.
 
-  simlauncher experiment <suite.yaml> [--workers 2] [--only main pick_place] [--dry-run] [--report-only] [--no-prepare]
+  simlauncher experiment <suite.yaml> [--workers 2] [--only main pick_place] [--dry-run] [--report-only] [--no-prepare | --prepare-only]
   simlauncher experiment rollouts --bc <export> --out <dir> [--successes 20 --profile real ...]   (D_real)
   simlauncher experiment head-bc <bags...> --encoder <export> --out <file.rec>                    (IBRL's BC)
   simlauncher experiment eval-learner --learner <learner run_dir> [--trials 20 --out F.json]  (a ROS run's agent)
@@ -42,6 +42,8 @@ def _suite_parser() -> argparse.ArgumentParser:
     p.add_argument("--report-only", action="store_true", help="only export CSVs, PNGs and summary.md from what exists")
     p.add_argument("--no-prepare", action="store_true",
                    help="do not run the suite's `prepare:` commands; stop if a run's inputs are missing")
+    p.add_argument("--prepare-only", action="store_true",
+                   help="build the selected runs' missing inputs with the `prepare:` commands, check them, and stop")
     return p
 
 
@@ -57,7 +59,12 @@ def _run_suite(argv: list[str]) -> int:
         return 0
     failed = 0
     if not a.report_only:
+        if a.no_prepare and a.prepare_only:
+            raise ValueError("--no-prepare and --prepare-only contradict each other; give one")
         _prepare_inputs(suite, select(suite, a.only), run=not a.no_prepare)
+        if a.prepare_only:
+            print("inputs ready; run the same command without --prepare-only to train")
+            return 0
         results = run_suite(suite, a.workers, a.only)
         failed = sum(not r.get("ok") for r in results)
     print(json.dumps(export(suite), indent=2))

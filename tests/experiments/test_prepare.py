@@ -37,14 +37,19 @@ def test_missing_inputs_are_built_once_then_the_suite_trains(tmp_path, artifacts
     assert cli.main([str(path), "--dry-run"]) == 0
     assert "pending prepare [pick_place: sim_bc]" in capsys.readouterr().out
 
-    assert cli.main([str(path)]) == 0
+    assert cli.main([str(path), "--prepare-only"]) == 0
     out = capsys.readouterr().out
     assert "sim_bc missing; running" in out and "copied the inputs" in out  # the command's own output is shown
-    assert os.path.isfile(art["sim_bc"]) and os.path.isfile(tmp_path / "runs/main/pick_place/bc/seed0/result.json")
+    assert os.path.isfile(art["sim_bc"]) and not (tmp_path / "runs/main").exists()
+
+    assert cli.main([str(path)]) == 0
+    assert "present, skipped" in capsys.readouterr().out
+    assert os.path.isfile(tmp_path / "runs/main/pick_place/bc/seed0/result.json")
     assert "copied the inputs" in (tmp_path / "runs/prepare/00_pick_place.log").read_text()
 
     assert cli.main([str(path)]) == 0  # a rerun finds the inputs and the run, and builds nothing again
-    assert "present, skipped" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "present, skipped" in out and "1 already done" in out
 
 
 def test_a_failing_step_stops_the_suite_before_any_run(tmp_path, artifacts, capsys):
