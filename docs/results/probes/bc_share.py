@@ -27,7 +27,7 @@ def seed_stats(episodes_csv: Path) -> tuple[float, float]:
 if __name__ == "__main__":
     for arg in sys.argv[1:]:
         method_dir = Path(arg)
-        if arg.endswith(".episodes.csv"):   # the seeds' committed CSVs named one by one, comma-separated
+        if arg.endswith("episodes.csv"):   # the seeds' CSVs named one by one, comma-separated (run dirs' too)
             files = [Path(f) for f in arg.split(",")]
         else:
             files = sorted(method_dir.glob("seed*/episodes.csv")) or sorted(
