@@ -63,6 +63,8 @@ RECIPES = {
                          *(f"{_INS}/sl_slot_margin002_gcql05{s}.evals.csv" for s in ("_s1", "_s2"))),
          "SimLauncher without the gripper penalty": tuple(f"{_INS}/sl_slot_margin002{s}.evals.csv"
                                                           for s in ("", "_s1", "_s2")),
+         "SimLauncher with the actor learning from update 1000 (fortieth round)": tuple(
+             f"{_INS}/round40_sl_slot_margin002_gcql05_actor1000{s}.evals.csv" for s in ("", "_s1", "_s2")),
          "IBRL": tuple(f"{_INS}/ibrl_slot_margin002{s}.evals.csv" for s in ("", "_s1", "_s2")),
          IBRL_PENALTY: tuple(f"{_INS}/round38_ibrl_insert_gcql05_seed{s}.evals.csv" for s in range(3)),
          "RLPD": tuple(f"{_INS}/rlpd_slot{s}.evals.csv" for s in ("", "_s1", "_s2"))},
@@ -166,6 +168,7 @@ COLOURS = {"SimLauncher": "C0", "IBRL": "C1", "RLPD": "C2",
            IBRL_PENALTY: "peru",
            "RLPD on the shipped BC's encoder (fifth round)": "C3",
            "SimLauncher with the frozen distilled actor": "C4",
+           "SimLauncher with the actor learning from update 1000 (fortieth round)": "C4",
            "SimLauncher with γ 0.99 (twenty-eighth round)": "C6",
            "SimLauncher with the frozen actor and γ 0.99 (twenty-ninth round)": "C5",
            "IBRL with γ 0.99 (twenty-eighth and twenty-ninth rounds)": "C8"}
