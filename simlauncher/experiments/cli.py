@@ -40,10 +40,11 @@ def _suite_parser() -> argparse.ArgumentParser:
     p.add_argument("--only", nargs="*", default=[], help="run only runs whose id contains every one of these substrings")
     p.add_argument("--dry-run", action="store_true", help="list the runs and whether each is done; run nothing")
     p.add_argument("--report-only", action="store_true", help="only export CSVs, PNGs and summary.md from what exists")
-    p.add_argument("--no-prepare", action="store_true",
-                   help="do not run the suite's `prepare:` commands; stop if a run's inputs are missing")
-    p.add_argument("--prepare-only", action="store_true",
-                   help="build the selected runs' missing inputs with the `prepare:` commands, check them, and stop")
+    inputs = p.add_mutually_exclusive_group()
+    inputs.add_argument("--no-prepare", action="store_true",
+                        help="do not run the suite's `prepare:` commands; stop if a run's inputs are missing")
+    inputs.add_argument("--prepare-only", action="store_true",
+                        help="build the selected runs' missing inputs with the `prepare:` commands, check them, and stop")
     return p
 
 
@@ -59,8 +60,6 @@ def _run_suite(argv: list[str]) -> int:
         return 0
     failed = 0
     if not a.report_only:
-        if a.no_prepare and a.prepare_only:
-            raise ValueError("--no-prepare and --prepare-only contradict each other; give one")
         _prepare_inputs(suite, select(suite, a.only), run=not a.no_prepare)
         if a.prepare_only:
             print("inputs ready; run the same command without --prepare-only to train")

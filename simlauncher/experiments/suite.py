@@ -36,6 +36,9 @@ groups:
 ```
 A group's runs share the suite's `train`, then the group's, then `per_method[method]`; each level replaces the
 fields it names (an `agent_overrides` mapping is replaced whole, so every level states all of its overrides).
+An optional top-level `prepare:` list names the commands that build the artifacts (`- {task: pick_place, provides:
+[sim_bc, sim_demos], run: "scripts/prep_task_inputs.sh pick_place expert"}`); `simlauncher experiment` runs those
+whose artifacts are missing before the first run (simlauncher.experiments.prepare).
 """
 from __future__ import annotations
 
