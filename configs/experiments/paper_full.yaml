@@ -1,8 +1,8 @@
 # The full protocol of paper §IV on the simulated robot (the `real` profile plays the physical world).
 # One command:  simlauncher experiment configs/experiments/paper_full.yaml
 # Resumable run by run; 2 spawn workers by default (raise `workers` on a bigger machine).
-# Inputs per task are produced by the commands in docs/results.md ("Preparing the inputs"), under
-# runs/exp/<task>/. Budget: 3 tasks x 4 methods x 3 seeds x 15 000 steps + ablations + takeaways
+# Inputs per task, under runs/exp/<task>/, are built by the `prepare:` commands below where missing (the
+# same command runs them before the first run; `--prepare-only` builds and stops). Budget: 3 tasks x 4 methods x 3 seeds x 15 000 steps + ablations + takeaways
 # = 72 runs; at ~25-30 min of one core per 15 000-step run that is ~15 CPU-core-hours.
 name: paper_full
 description: SimLauncher vs IBRL / RLPD (20 human demos) vs BC; ablations; Takeaways 2 and 3.
@@ -40,6 +40,19 @@ tasks:
     sim_demos: runs/exp/dex_grasp/dsim
     real_demos: runs/exp/dex_grasp/dreal
     human_demos: runs/exp/dex_grasp/human0
+prepare:   # in order; a step is skipped when every artifact it provides exists (simlauncher/experiments/prepare.py)
+  - task: pick_place      # D_sim from the scripted expert, the BC, 20 stand-in human demos, IBRL's head, D_real
+    provides: [sim_demos, sim_demos_20, sim_bc, human_demos, human_bc, real_demos]
+    run: scripts/prep_task_inputs.sh pick_place expert
+  - task: pick_place      # Takeaway 3: 100 training episodes of a SAC state policy as D_sim
+    provides: [sim_demos_hybrid]
+    run: docs/results/probes/takeaway3_round35.sh hybrid
+  - task: pick_insert
+    provides: [sim_demos, sim_bc, human_demos, human_bc, real_demos]
+    run: scripts/prep_task_inputs.sh pick_insert expert
+  - task: dex_grasp       # D_sim from the SAC state policy (no scripted expert grasps with the hand)
+    provides: [sim_demos, sim_bc, human_demos, human_bc, real_demos]
+    run: docs/results/probes/dex_inputs.sh state && scripts/prep_task_inputs.sh dex_grasp runs/pre2/s19_dex_seed1_bc10
 groups:
   - name: main                     # Fig. 3 + Table I
     methods: [simlauncher, ibrl, rlpd, bc]
