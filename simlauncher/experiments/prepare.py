@@ -26,7 +26,7 @@ import time
 from pathlib import Path
 from typing import Callable, Iterable
 
-from simlauncher.experiments.suite import INPUT_FIELDS, PrepareStep, RunSpec, Suite
+from simlauncher.experiments.suite import INPUT_FIELDS, PrepareStep, RunSpec, Suite, as_globs
 
 
 class PrepareError(RuntimeError):
@@ -37,10 +37,6 @@ def _artifacts(suite: Suite) -> dict:
     return suite.source.get("tasks") or {}
 
 
-def _globs(value) -> list[str]:
-    return [value] if isinstance(value, str) else list(value)
-
-
 def exists(pattern: str) -> bool:
     """True when the path or glob matches at least one existing file or folder."""
     return bool(glob.glob(pattern))
@@ -49,7 +45,7 @@ def exists(pattern: str) -> bool:
 def missing_roles(suite: Suite, step: PrepareStep) -> list[str]:
     """The roles of ``step`` whose paths do not exist yet."""
     art = _artifacts(suite)[step.task]
-    return [r for r in step.provides if not all(exists(p) for p in _globs(art[r]))]
+    return [r for r in step.provides if not all(exists(p) for p in as_globs(art[r], f"tasks.{step.task}.{r}"))]
 
 
 def steps_for(suite: Suite, runs: Iterable[RunSpec]) -> list[PrepareStep]:
@@ -58,8 +54,9 @@ def steps_for(suite: Suite, runs: Iterable[RunSpec]) -> list[PrepareStep]:
     return [s for s in suite.prepare if s.task in tasks]
 
 
-def _tee(cmd: str, log_path: Path, out=sys.stdout) -> int:
-    """Run ``cmd`` with bash, copying its output (stdout and stderr) to ``out`` and ``log_path``."""
+def _tee(cmd: str, log_path: Path, out=None) -> int:
+    """Run ``cmd`` with bash, copying its output (stdout and stderr) to ``out`` (the current stdout) and ``log_path``."""
+    out = out or sys.stdout   # looked up per call: a stdout redirected after import (a test's capture) is honoured
     log_path.parent.mkdir(parents=True, exist_ok=True)
     with open(log_path, "ab") as log, subprocess.Popen(["bash", "-c", cmd], stdout=subprocess.PIPE,
                                                        stderr=subprocess.STDOUT) as proc:
@@ -105,18 +102,17 @@ def missing_inputs(suite: Suite, runs: list[RunSpec]) -> list[str]:
     makers = {}
     for step in suite.prepare:
         for role in step.provides:
-            for p in _globs(_artifacts(suite)[step.task][role]):
+            for p in as_globs(_artifacts(suite)[step.task][role], f"tasks.{step.task}.{role}"):
                 makers.setdefault(p, step.run)
-    lacking: dict[str, list[str]] = {}
+    lacking: dict[tuple[str, str], list[str]] = {}   # (TrainConfig field, glob) -> the runs that read it
     for r in runs:
         for fld in INPUT_FIELDS:
-            for p in _globs(getattr(r.config, fld) or ()):
+            for p in as_globs(getattr(r.config, fld) or (), f"{r.run_id} {fld}"):
                 if not exists(p):
-                    lacking.setdefault(f"{fld} {p}", []).append(r.run_id)
+                    lacking.setdefault((fld, p), []).append(r.run_id)
     lines = []
-    for what, ids in lacking.items():
-        path = what.split(" ", 1)[1]
+    for (fld, path), ids in lacking.items():
         hint = f"made by the prepare step `{makers[path]}`" if path in makers else \
             "no prepare step makes it: build it (the suite file's header) or fix the path under tasks:"
-        lines.append(f"{what} matches nothing ({len(ids)} run(s), e.g. {ids[0]}); {hint}")
+        lines.append(f"{fld} {path} matches nothing ({len(ids)} run(s), e.g. {ids[0]}); {hint}")
     return lines

@@ -169,10 +169,11 @@ class Suite:
     """Input commands run before the runs (simlauncher.experiments.prepare), in suite order."""
 
 
-def _as_globs(value, where: str) -> tuple[str, ...]:
+def as_globs(value, where: str) -> tuple[str, ...]:
+    """A path/glob or a list (or tuple) of them as a tuple; ``where`` names the key in the error."""
     if isinstance(value, str):
         return (value,)
-    if isinstance(value, list) and all(isinstance(v, str) for v in value):
+    if isinstance(value, (list, tuple)) and all(isinstance(v, str) for v in value):
         return tuple(value)
     raise SuiteError(f"{where}: expected a path/glob or a list of them, got {value!r}")
 
@@ -186,7 +187,7 @@ def _inputs_for(task: str, method: str, artifacts: dict, repoint: dict, where: s
         if role not in artifacts:
             raise SuiteError(f"{where}: method {method!r} needs artifact {role!r} for {fld}, but tasks.{task} "
                              f"has only {sorted(artifacts)}; add `{role}: <path>` under tasks.{task}")
-        value = _as_globs(artifacts[role], f"tasks.{task}.{role}")
+        value = as_globs(artifacts[role], f"tasks.{task}.{role}")
         out[fld] = value if fld.endswith("_demos") else value[0]
     return out
 

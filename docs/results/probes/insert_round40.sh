@@ -18,15 +18,16 @@ export MUJOCO_GL=egl OMP_NUM_THREADS=1
 D=runs/exp/pick_insert; S=runs/exp/pick_insert_sel19
 export OUT=${OUT:-runs/probe40} TASK=pick_insert IMAGE_SIZE=128 SIM=$D/dslot_lat1_128 STEPS=${STEPS:-15000}
 grep -q '^chosen: candidate 0' $S/selection.log || { echo "the selection did not choose candidate 0; see $S/selection.log" >&2; exit 1; }
+n=${2:-0}; sfx=$([ "$n" = 0 ] || echo _s$n)   # the seed and its run-name suffix (none for seed 0)
 case ${1:?stage: actor, rules or unseen} in
-  actor) n=${2:-0}; sfx=$([ "$n" = 0 ] || echo _s$n); export SEED=$n
+  actor) export SEED=$n
     BC=$D/bc_slotlat128_s0/bc_policy.rec REAL="$S/sel_0/*" docs/results/probes/warm_probe_run.sh \
       sl_slot_margin002_gcql05_actor1000$sfx --agent gripper_epsilon=0.1 --eval-every 1000 \
       --agent proposal_margin=0.02 --agent gripper_cql_weight=0.5 --agent actor_update_after=1000 ;;
-  rules) n=${2:-0}; sfx=$([ "$n" = 0 ] || echo _s$n); J=docs/results/probes/insert_rl20/round40_rules_actor1000$sfx.json
+  rules) J=docs/results/probes/insert_rl20/round40_rules_actor1000$sfx.json
     [ -s $J ] || { .venv/bin/python docs/results/probes/proposal_rule.py $OUT/sl_slot_margin002_gcql05_actor1000$sfx \
       --rules min --margins 0.02 0 -100 100 --json $J.tmp && mv $J.tmp $J; } ;;
-  unseen) n=${2:-0}; sfx=$([ "$n" = 0 ] || echo _s$n)
+  unseen)
     docs/results/probes/unseen60.sh docs/results/probes/insert_rl20/round40_unseen60 0.02 $OUT/sl_slot_margin002_gcql05_actor1000$sfx ;;
   *) echo "unknown stage $1 (actor, rules, unseen)" >&2; exit 2 ;;
 esac
